@@ -22,6 +22,7 @@
 #include <ctime>
 #include <map>
 #include <optional>
+#include <regex>
 #include <set>
 #include <string>
 #include <string_view>
@@ -457,19 +458,8 @@ void choose_frf_bound(Point& p, const std::vector<Realisation>& reps) {
 
 // An error message with its numbers replaced by '#', to group failures.
 std::string error_kind(const std::string& m) {
-  std::string o;
-  for (std::size_t i = 0; i < m.size(); ++i) {
-    const bool num =
-        std::isdigit(static_cast<unsigned char>(m[i])) ||
-        ((m[i] == '.' || m[i] == '-' || m[i] == 'e' || m[i] == '+') && i + 1 < m.size() &&
-         std::isdigit(static_cast<unsigned char>(m[i + 1])) && !o.empty() && o.back() == '#');
-    if (num) {
-      if (o.empty() || o.back() != '#') o += '#';
-    } else {
-      o += m[i];
-    }
-  }
-  return o;
+  static const std::regex number("[-+]?[0-9]+(\\.[0-9]+)?([eE][-+]?[0-9]+)?");
+  return std::regex_replace(m, number, "#");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -685,9 +675,9 @@ Verdict worst(std::initializer_list<Verdict> vs) {
 
 std::string full_table(const DomainResult& d) {
   std::vector<std::string> h = point_header(d.domain);
-  for (const char* c :
-       {"estimator", "CRLB f_n %", "bias f_n /CRLB", "R f_n", "cov f_n %", "CRLB zeta %",
-        "bias zeta /CRLB", "R zeta", "cov zeta %", "fail %", "outliers %", "CPU ms"})
+  for (const char* c : {"estimator", "CRLB f_n %", "bias f_n /CRLB", "R f_n", "cov f_n %",
+                        "CRLB zeta %", "bias zeta /CRLB", "R zeta", "cov zeta %",
+                        "R f_n / zeta without outliers", "fail %", "outliers %", "CPU ms"})
     h.push_back(c);
   MarkdownTable t(h);
   for (std::size_t i = 0; i < d.points.size(); ++i) {
@@ -707,6 +697,8 @@ std::string full_table(const DomainResult& d) {
       row.push_back(s.has_zeta ? cell(s.bias_z / p.crlb.std_zeta, "%.2f") : "-");
       row.push_back(s.has_zeta ? cell(s.r_z, "%.3g") : "-");
       row.push_back(pct(s.cov_z));
+      row.push_back((s.has_fn ? cell(s.r_fn_clean, "%.3g") : "-") + " / " +
+                    (s.has_zeta ? cell(s.r_z_clean, "%.3g") : "-"));
       row.push_back(pct(double(s.failures) / double(s.m)));
       row.push_back(pct(s.outlier_rate()));
       row.push_back(fmt("%.1f", ms));
@@ -719,12 +711,13 @@ std::string full_table(const DomainResult& d) {
 // Median (and worst) R of every estimator per SNR, over the points of the domain.
 std::string summary_table(const DomainResult& d) {
   MarkdownTable t({"estimator", "SNR dB", "points", "median R f_n", "max R f_n", "median R zeta",
-                   "max R zeta", "median cov f_n %", "median cov zeta %", "outliers %"});
+                   "max R zeta", "median R f_n / zeta without outliers", "median cov f_n %",
+                   "median cov zeta %", "outliers %"});
   std::set<double> snrs;
   for (const auto& p : d.points) snrs.insert(p.snr_db);
   for (std::size_t m = 0; m < d.methods.size(); ++m) {
     for (double snr : snrs) {
-      std::vector<double> rf, rz, cf, cz;
+      std::vector<double> rf, rz, cf, cz, rfc, rzc;
       std::size_t bad = 0, total = 0, n = 0;
       bool hf = false, hz = false;
       for (std::size_t i = 0; i < d.points.size(); ++i) {
@@ -735,15 +728,20 @@ std::string summary_table(const DomainResult& d) {
         hz |= s.has_zeta;
         rf.push_back(s.r_fn);
         rz.push_back(s.r_z);
+        rfc.push_back(s.r_fn_clean);
+        rzc.push_back(s.r_z_clean);
         cf.push_back(s.cov_fn);
         cz.push_back(s.cov_z);
         bad += s.failures + s.gross;
         total += s.m;
       }
-      t.add({d.methods[m], fmt("%g", snr), fmt("%zu", n), hf ? cell(median(rf), "%.3g") : "-",
-             hf ? cell(max_finite(rf), "%.3g") : "-", hz ? cell(median(rz), "%.3g") : "-",
-             hz ? cell(max_finite(rz), "%.3g") : "-", pct(median(cf)), pct(median(cz)),
-             pct(total ? double(bad) / double(total) : kNaN, "%.2f")});
+      t.add(
+          {d.methods[m], fmt("%g", snr), fmt("%zu", n), hf ? cell(median(rf), "%.3g") : "-",
+           hf ? cell(max_finite(rf), "%.3g") : "-", hz ? cell(median(rz), "%.3g") : "-",
+           hz ? cell(max_finite(rz), "%.3g") : "-",
+           (hf ? cell(median(rfc), "%.3g") : "-") + " / " + (hz ? cell(median(rzc), "%.3g") : "-"),
+           pct(median(cf)), pct(median(cz)),
+           pct(total ? double(bad) / double(total) : kNaN, "%.2f")});
     }
   }
   return t.str();
@@ -1070,23 +1068,18 @@ int main(int argc, char** argv) {
           loadavg().c_str(),
           a.quick ? " (**--quick smoke run: too few realisations to judge the targets**)" : "");
   md +=
-      "Definitions. Error = estimate - truth. R = RMSE / CRLB per parameter (the sampling error of "
-      "R is "
-      "about R / sqrt(2M)); bias in units of the CRLB. A realisation *fails* for an estimator when "
-      "the "
-      "identification returns an error, or the estimator is missing, marked invalid or not finite; "
-      "an "
-      "*outlier* is a failure or an error beyond 10 CRLB in f_n or zeta; the outlier rate counts "
-      "both. "
-      "Bias, RMSE and R are over the non-failed realisations, outliers included "
-      "(bench/accuracy.csv also "
-      "has R without them). Coverage: share of the realisations with a reported std in which "
-      "|error| <= 1.96 std (only for estimators that report a std). The CRLB columns are the "
-      "bound's "
-      "relative std in %. \"recommended\" is Identification::recommended, whichever estimator that "
-      "was. bench/accuracy.csv has the absolute bias and RMSE of every row. \"CPU ms\": mean CPU "
-      "time of one identification on its worker thread (the decay fit's helper thread not "
-      "counted).\n\n";
+      "Definitions. Error = estimate - truth. R = RMSE / CRLB per parameter (the sampling error "
+      "of R is about R / sqrt(2M)); bias in units of the CRLB. A realisation *fails* for an "
+      "estimator when the identification returns an error, or the estimator is missing, marked "
+      "invalid or not finite; an *outlier* is a failure or an error beyond 10 CRLB in f_n or "
+      "zeta; the outlier rate counts both. Bias, RMSE and R are over the non-failed "
+      "realisations, outliers included (a single gross error dominates R: the columns \"without "
+      "outliers\" give R over the rest). Coverage: share of the realisations with a reported std "
+      "in which |error| <= 1.96 std (only for estimators that report a std). The CRLB columns are "
+      "the bound's relative std in %. \"recommended\" is Identification::recommended, whichever "
+      "estimator that was. bench/accuracy.csv has the absolute bias and RMSE of every row. "
+      "\"CPU ms\": mean CPU time of one identification on its worker thread (the decay fit's "
+      "helper thread not counted).\n\n";
   md +=
       "The bounds are the library's crlb_free_decay / crlb_frf (C++), for the nuisance parameters "
       "and the noise "

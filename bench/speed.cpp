@@ -520,24 +520,34 @@ int main(int argc, char** argv) {
               fmt("worst %.2f x (%s)", worst, where.c_str()),
               worst <= 2.0 ? "met" : "**NOT met**"});
   }
-  for (const char* name : {"common", "hard"}) {
-    double lo = INFINITY, hi = 0, clo = INFINITY, chi = 0;
-    std::size_t nlo = 0, nhi = 0, count = 0;
-    for (const Row& r : rows) {
-      if (r.c.name != name || r.c.samples < 100000 || !std::isfinite(r.sdof.wall_s)) continue;
-      const double ns = 1e9 * r.sdof.wall_s / double(r.c.samples),
-                   cns = 1e9 * r.sdof.user_s / double(r.c.samples);
-      ++count;
-      if (ns < lo) lo = ns, nlo = r.c.samples;
-      if (ns > hi) hi = ns, nhi = r.c.samples;
-      clo = std::min(clo, cns);
-      chi = std::max(chi, cns);
-    }
-    if (count >= 2)
-      tt.add({fmt("time per sample roughly constant from 100 k up (%s; max / min <= 2)", name),
-              fmt("wall %.0f ns (%s) .. %.0f ns (%s): %.2f x; CPU %.0f .. %.0f ns: %.2f x", lo,
-                  human_n(nlo).c_str(), hi, human_n(nhi).c_str(), hi / lo, clo, chi, chi / clo),
+  // Time per sample: the target over 100 k .. the largest N, and (to tell a fixed start-up cost
+  // from growth that is worse than linear) over 1 M .. the largest N.
+  for (const std::size_t from : {std::size_t{100000}, std::size_t{1000000}}) {
+    for (const char* name : {"common", "hard"}) {
+      double lo = INFINITY, hi = 0, clo = INFINITY, chi = 0;
+      std::size_t nlo = 0, nhi = 0, count = 0;
+      for (const Row& r : rows) {
+        if (r.c.name != name || r.c.samples < from || !std::isfinite(r.sdof.wall_s)) continue;
+        const double ns = 1e9 * r.sdof.wall_s / double(r.c.samples),
+                     cns = 1e9 * r.sdof.user_s / double(r.c.samples);
+        ++count;
+        if (ns < lo) lo = ns, nlo = r.c.samples;
+        if (ns > hi) hi = ns, nhi = r.c.samples;
+        clo = std::min(clo, cns);
+        chi = std::max(chi, cns);
+      }
+      if (count < 2) continue;
+      // Falling time per sample is a fixed cost spread over more samples, rising is growth.
+      const bool falling = nhi < nlo;
+      tt.add({fmt("time per sample roughly constant from %s up (%s; max / min <= 2)",
+                  human_n(from).c_str(), name),
+              fmt("wall %.0f ns (%s) .. %.0f ns (%s): %.2f x; CPU %.0f .. %.0f ns: %.2f x%s", lo,
+                  human_n(nlo).c_str(), hi, human_n(nhi).c_str(), hi / lo, clo, chi, chi / clo,
+                  hi / lo > 2.0 && falling
+                      ? " (largest at the smallest N: a fixed cost, not growth with N)"
+                      : ""),
               both(hi / lo <= 2.0, chi / clo <= 2.0)});
+    }
   }
   {
     double worst = INFINITY, worst_cpu = INFINITY;
@@ -563,14 +573,16 @@ int main(int argc, char** argv) {
     SvgChart c;
     c.title = "Time per sample against record length";
     c.x_label = "samples N";
-    c.y_label = "time per sample, ns (wall; dashed: CPU)";
+    c.y_label = "time per sample, ns";
     c.log_x = c.log_y = true;
-    std::size_t color = 0;
-    auto add = [&](const std::string& label, auto value, const char* name, bool dashed) {
+    // Solid: wall time; dashed: CPU time of the same runs; dotted-looking thin: in-process stages.
+    auto add = [&](const std::string& label, auto value, const char* name, const char* color,
+                   bool dashed, bool markers) {
       SvgSeries s;
       s.label = label;
-      s.color = palette(color++);
+      s.color = color;
       s.dashed = dashed;
+      s.markers = markers;
       for (const Row& r : rows) {
         if (r.c.name != name) continue;
         s.x.push_back(static_cast<double>(r.c.samples));
@@ -578,23 +590,26 @@ int main(int argc, char** argv) {
       }
       c.series.push_back(s);
     };
-    add(
-        "sdof-id, common", [](const Row& r) { return r.sdof.wall_s; }, "common", false);
-    add(
-        "sdof-id, hard", [](const Row& r) { return r.sdof.wall_s; }, "hard", false);
-    add(
-        "sdof-id CPU, common", [](const Row& r) { return r.sdof.user_s; }, "common", true);
-    add(
-        "sdof-id CPU, hard", [](const Row& r) { return r.sdof.user_s; }, "hard", true);
-    if (have_pandas)
+    const auto wall = [](const Row& r) { return r.sdof.wall_s; };
+    const auto cpu = [](const Row& r) { return r.sdof.user_s; };
+    add("sdof-id, common (wall)", wall, "common", "#1f77b4", false, true);
+    add("sdof-id, common (CPU)", cpu, "common", "#1f77b4", true, false);
+    add("sdof-id, hard (wall)", wall, "hard", "#d62728", false, true);
+    add("sdof-id, hard (CPU)", cpu, "hard", "#d62728", true, false);
+    if (have_pandas) {
       add(
-          "pandas.read_csv", [](const Row& r) { return r.pandas.wall_s; }, "common", false);
+          "pandas.read_csv (wall)", [](const Row& r) { return r.pandas.wall_s; }, "common",
+          "#9467bd", false, true);
+    }
     add(
-        "parse (read_csv)", [](const Row& r) { return r.stages.parse_s; }, "common", false);
+        "in-process read_csv", [](const Row& r) { return r.stages.parse_s; }, "common", "#8c564b",
+        false, true);
     add(
-        "identify, common", [](const Row& r) { return r.stages.fit_s; }, "common", false);
+        "in-process identify, common", [](const Row& r) { return r.stages.fit_s; }, "common",
+        "#17becf", true, true);
     add(
-        "identify, hard", [](const Row& r) { return r.stages.fit_s; }, "hard", false);
+        "in-process identify, hard", [](const Row& r) { return r.stages.fit_s; }, "hard", "#ff7f0e",
+        true, true);
     const std::string path = a.svg_dir + "/speed_time_per_sample.svg";
     if (!write_file(path, render_svg({c}, 760, 440))) {
       std::fprintf(stderr, "cannot write %s\n", path.c_str());

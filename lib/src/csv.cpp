@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -200,6 +201,50 @@ std::string unquote(const Field& f) {
     if (f.quoted && f.text[i] == '"' && i + 1 < f.text.size() && f.text[i + 1] == '"') ++i;
   }
   return std::string(trim(out));
+}
+
+// The usual cell of a measurement file, [-]digits[.digits][e[+-]digits] with a mantissa of at
+// most 2^53 and a decimal exponent within +-22, is m / 10^k or m * 10^k of two exactly
+// representable doubles: one correctly rounded operation (Clinger's fast path), the same value
+// as std::from_chars, several times faster. Returns the end of the number, or nullptr for
+// anything else (std::from_chars takes it then).
+const char* parse_simple_decimal(const char* p, const char* end, char mark, double& out) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                      1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                      1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const bool negative = p < end && *p == '-';
+  if (negative) ++p;
+  std::uint64_t m = 0;
+  int digits = 0, scale = 0;  // value = m * 10^-scale; at most 15 digits keep m < 2^53
+  auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
+  auto run = [&](bool fraction) {
+    const char* first = p;
+    for (; p < end && is_digit(*p); ++p) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
+    const auto count = static_cast<int>(p - first);
+    digits += count;
+    if (fraction) scale += count;
+  };
+  run(false);
+  if (p < end && *p == mark) {
+    ++p;
+    run(true);
+  }
+  if (digits == 0 || digits > 15) return nullptr;
+  if (p < end && (*p == 'e' || *p == 'E')) {
+    const char* q = p + 1;
+    bool exp_negative = false;
+    if (q < end && (*q == '+' || *q == '-')) exp_negative = *q++ == '-';
+    int e = 0, exp_digits = 0;
+    for (; q < end && is_digit(*q) && e < 1000; ++q, ++exp_digits) e = 10 * e + (*q - '0');
+    if (exp_digits == 0 || (q < end && is_digit(*q))) return nullptr;
+    scale += exp_negative ? e : -e;
+    p = q;
+  }
+  if (scale > 22 || scale < -22) return nullptr;
+  const auto mv = static_cast<double>(m);
+  const double v = scale >= 0 ? mv / kPow10[scale] : mv * kPow10[-scale];
+  out = negative ? -v : v;
+  return p;
 }
 
 enum class Cell { kOk, kEmpty, kNotNumber, kNonFinite, kOutOfRange };
@@ -499,13 +544,17 @@ class Parser {
           buffer[n++] = ch == ',' ? '.' : ch;
         }
         if (n == 0 || n == sizeof buffer || (q < end && *q == '.')) break;
-        const auto [r, ec] = std::from_chars(buffer, buffer + n, v);
-        if (ec != std::errc{} || r != buffer + n || !std::isfinite(v)) break;
+        if (parse_simple_decimal(p, q, ',', v) != q) {
+          const auto [r, ec] = std::from_chars(buffer, buffer + n, v);
+          if (ec != std::errc{} || r != buffer + n || !std::isfinite(v)) break;
+        }
+        p = q;
+      } else if (const char* q = parse_simple_decimal(p, end, '.', v); q != nullptr) {
         p = q;
       } else {
-        const auto [q, ec] = std::from_chars(p, end, v);
+        const auto [r, ec] = std::from_chars(p, end, v);
         if (ec != std::errc{} || !std::isfinite(v)) break;
-        p = q;
+        p = r;
       }
       if constexpr (kBlankSeparated) {
         if (c + 1 < ncols_ && (p == end || !is_blank(*p))) break;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -17,7 +18,7 @@ namespace {
 // Parameter layout: per mode [ln w_n, ln zeta, a, b], then c0 and (with drift) c1.
 constexpr int kPerMode = 4;
 // Records longer than this are fitted by Ceres on a strided subset, then polished on all samples.
-constexpr std::size_t kDirectFitSamples = 1u << 15;
+constexpr std::size_t kDirectFitSamples = 1u << 13;
 
 struct Layout {
   int modes = 1;
@@ -26,27 +27,146 @@ struct Layout {
   [[nodiscard]] int offset_index() const { return kPerMode * modes; }
 };
 
-// The model at tau = t - t0 and, when row != nullptr, its gradient with respect to p.
-double model_row(double t, const double* p, const Layout& layout, double* row) {
-  double model = p[layout.offset_index()];
-  if (layout.drift) model += p[layout.offset_index() + 1] * t;
-  for (int m = 0; m < layout.modes; ++m) {
-    const double* q = p + kPerMode * m;
-    const double wn = std::exp(q[0]), z = std::exp(q[1]);
-    const FreeBasis b = free_basis(t, wn, z);
-    model += q[2] * b.ec + q[3] * b.es;
-    if (row != nullptr) {
-      row[kPerMode * m + 0] = wn * (q[2] * b.dec_dwn + q[3] * b.des_dwn);
-      row[kPerMode * m + 1] = z * (q[2] * b.dec_dzeta + q[3] * b.des_dzeta);
-      row[kPerMode * m + 2] = b.ec;
-      row[kPerMode * m + 3] = b.es;
+// The sample times relative to the first, tau_i = t_i - t_0. A sampled record is uniform
+// (tau_i = i dt, time stamps within 1 % of a sample interval of that grid: rounded stamps of a
+// uniformly sampled record), and then its basis is evaluated by a complex recurrence instead of
+// exp, cos and sin a sample, and no tau vector is stored.
+struct Grid {
+  std::span<const double> time_s;
+  double dt = 0.0;  // > 0: uniform
+  [[nodiscard]] double tau(std::size_t i) const {
+    return dt > 0.0 ? static_cast<double>(i) * dt : time_s[i] - time_s[0];
+  }
+  [[nodiscard]] std::size_t size() const { return time_s.size(); }
+};
+
+Grid make_grid(std::span<const double> time_s) {
+  Grid g{time_s, 0.0};
+  const std::size_t n = time_s.size();
+  if (n < 3) return g;
+  const double dt = (time_s[n - 1] - time_s[0]) / static_cast<double>(n - 1);
+  if (!(dt > 0.0)) return g;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(std::abs(time_s[i] - time_s[0] - static_cast<double>(i) * dt) <= 0.01 * dt)) return g;
+  }
+  g.dt = dt;
+  return g;
+}
+
+// The model and its gradient on a block of at most kBlock consecutive samples, column-wise
+// (structure of arrays, so that the loops vectorise): rows(k, j) = d model(tau_k) / d p_j.
+constexpr Eigen::Index kBlock = 256;
+using BlockMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kBlock>;
+using BlockVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kBlock>;
+
+// The basis of one mode on a block: ec, es and their derivatives by w_n and zeta.
+struct BasisBlock {
+  std::array<double, kBlock> t, ec, es, dec_dwn, dec_dzeta, des_dwn, des_dzeta;
+};
+
+// b = free_basis(tau(lo + k), wn, zeta) for k < count. On a uniform grid of an under-damped
+// mode, e^{(-alpha + i w_d) tau} advances by one complex product a sample, re-anchored on the
+// exact functions at the start of every block (the recurrence loses ~count ulp).
+void basis_block(const Grid& g, std::size_t lo, Eigen::Index count, double wn, double zeta, BasisBlock& b) {
+  const double q = wn * wn * (1.0 - zeta * zeta);
+  for (Eigen::Index k = 0; k < count; ++k) b.t[k] = g.tau(lo + static_cast<std::size_t>(k));
+  const double t_first = b.t[0];
+  // free_basis switches to its series where q tau^2 < 1 (near critical damping, or the first
+  // samples): evaluate those directly.
+  if (g.dt <= 0.0 || !(zeta < 0.95) || q * t_first * t_first < 1.0) {
+    for (Eigen::Index k = 0; k < count; ++k) {
+      const FreeBasis f = free_basis(b.t[k], wn, zeta);
+      b.ec[k] = f.ec;
+      b.es[k] = f.es;
+      b.dec_dwn[k] = f.dec_dwn;
+      b.dec_dzeta[k] = f.dec_dzeta;
+      b.des_dwn[k] = f.des_dwn;
+      b.des_dzeta[k] = f.des_dzeta;
     }
+    return;
   }
-  if (row != nullptr) {
-    row[layout.offset_index()] = 1.0;
-    if (layout.drift) row[layout.offset_index() + 1] = t;
+  const double alpha = zeta * wn, wd = std::sqrt(q), inv_wd = 1.0 / wd, inv_2q = 0.5 / q;
+  const double q_wn = 2.0 * wn * (1.0 - zeta * zeta), q_zeta = -2.0 * wn * wn * zeta;
+  // u = e^{-alpha t} (cos w_d t + i sin w_d t), advanced by the step factor.
+  const double step_abs = std::exp(-alpha * g.dt);
+  const double sr = step_abs * std::cos(wd * g.dt), si = step_abs * std::sin(wd * g.dt);
+  const double u_abs = std::exp(-alpha * t_first);
+  double ur = u_abs * std::cos(wd * t_first), ui = u_abs * std::sin(wd * t_first);
+  for (Eigen::Index k = 0; k < count; ++k) {
+    b.ec[k] = ur;
+    b.es[k] = ui * inv_wd;
+    const double next_r = ur * sr - ui * si;
+    ui = ur * si + ui * sr;
+    ur = next_r;
   }
-  return model;
+  // The closed forms of free_basis for q > 0 (THEORY.md section 2).
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const double t = b.t[k], ec = b.ec[k], es = b.es[k];
+    const double ec_q = -0.5 * t * es, es_q = (t * ec - es) * inv_2q;
+    b.dec_dwn[k] = -t * zeta * ec + q_wn * ec_q;
+    b.dec_dzeta[k] = -t * wn * ec + q_zeta * ec_q;
+    b.des_dwn[k] = -t * zeta * es + q_wn * es_q;
+    b.des_dzeta[k] = -t * wn * es + q_zeta * es_q;
+  }
+}
+
+// Calls block_fn(first, count, model, rows) for consecutive blocks covering [lo, hi): the model
+// at p on the block and (when want_rows) its gradient with respect to p, one column a parameter.
+template <typename BlockFn>
+void for_each_block(const Grid& g, std::size_t lo, std::size_t hi, const double* p, const Layout& layout,
+                    bool want_rows, BlockFn&& block_fn) {
+  const auto modes = static_cast<std::size_t>(layout.modes);
+  std::vector<double> wn(modes), zeta(modes);
+  for (std::size_t m = 0; m < modes; ++m) {
+    wn[m] = std::exp(p[kPerMode * m]);
+    zeta[m] = std::exp(p[kPerMode * m + 1]);
+  }
+  auto basis = std::make_unique<BasisBlock>();
+  BlockVector model(kBlock);
+  BlockMatrix rows(kBlock, want_rows ? layout.size() : 0);
+  const int off = layout.offset_index();
+  for (std::size_t b0 = lo; b0 < hi; b0 += static_cast<std::size_t>(kBlock)) {
+    const auto count = static_cast<Eigen::Index>(std::min<std::size_t>(kBlock, hi - b0));
+    model.resize(count);
+    if (want_rows) rows.resize(count, layout.size());
+    model.setConstant(p[off]);
+    for (std::size_t m = 0; m < modes; ++m) {
+      BasisBlock& b = *basis;
+      basis_block(g, b0, count, wn[m], zeta[m], b);
+      const double a = p[kPerMode * m + 2], c = p[kPerMode * m + 3];
+      const Eigen::Map<const BlockVector> ec(b.ec.data(), count), es(b.es.data(), count);
+      model += a * ec + c * es;
+      if (want_rows) {
+        const auto j = static_cast<Eigen::Index>(kPerMode * m);
+        const Eigen::Map<const BlockVector> dcw(b.dec_dwn.data(), count), dsw(b.des_dwn.data(), count);
+        const Eigen::Map<const BlockVector> dcz(b.dec_dzeta.data(), count), dsz(b.des_dzeta.data(), count);
+        rows.col(j) = wn[m] * (a * dcw + c * dsw);
+        rows.col(j + 1) = zeta[m] * (a * dcz + c * dsz);
+        rows.col(j + 2) = ec;
+        rows.col(j + 3) = es;
+      }
+    }
+    if (layout.drift || want_rows) {
+      const Eigen::Map<const BlockVector> t(basis->t.data(), count);
+      if (modes == 0) {
+        for (Eigen::Index k = 0; k < count; ++k) basis->t[k] = g.tau(b0 + static_cast<std::size_t>(k));
+      }
+      if (layout.drift) model += p[off + 1] * t;
+      if (want_rows) {
+        rows.col(off).setOnes();
+        if (layout.drift) rows.col(off + 1) = t;
+      }
+    }
+    block_fn(b0, count, model, rows);
+  }
+}
+
+// g += a^T a (lower triangle) column by column: for the few columns here, dot products of
+// block-length columns beat a general rank-k update, which packs its operands first.
+void add_gram(const BlockMatrix& a, Eigen::MatrixXd& g) {
+  for (Eigen::Index i = 0; i < a.cols(); ++i) {
+    for (Eigen::Index j = 0; j <= i; ++j) g(i, j) += a.col(i).dot(a.col(j));
+  }
 }
 
 // One pass over the whole record (two threads): J^T J, J^T r and r^T r at p, without
@@ -57,30 +177,54 @@ struct NormalEquations {
   double rss = 0.0;
 };
 
-NormalEquations accumulate(std::span<const double> tau, std::span<const double> x, const Layout& layout,
+NormalEquations accumulate(const Grid& g, std::span<const double> x, const Layout& layout,
                            const std::vector<double>& p) {
   const int np = layout.size();
-  auto part = [&](std::size_t lo, std::size_t hi, NormalEquations& ne) {
-    ne.jtj = Eigen::MatrixXd::Zero(np, np);
-    ne.jtr = Eigen::VectorXd::Zero(np);
-    Eigen::VectorXd row(np);
-    for (std::size_t i = lo; i < hi; ++i) {
-      const double r = model_row(tau[i], p.data(), layout, row.data()) - x[i];
-      ne.jtj.selfadjointView<Eigen::Lower>().rankUpdate(row);
-      ne.jtr += row * r;
-      ne.rss += r * r;
-    }
+  const auto npu = static_cast<std::size_t>(np);
+  struct Part {
+    std::vector<double> jtj, jtr;
+    double rss = 0.0;
   };
-  NormalEquations a, b;
+  auto part = [&](std::size_t lo, std::size_t hi, Part& out) {
+    Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(np, np);
+    Eigen::VectorXd jtr = Eigen::VectorXd::Zero(np);
+    BlockVector res(kBlock);
+    double rss = 0.0;
+    for_each_block(g, lo, hi, p.data(), layout, true,
+                   [&](std::size_t b0, Eigen::Index count, const BlockVector& model, const BlockMatrix& rows) {
+                     res = model - Eigen::Map<const Eigen::VectorXd>(x.data() + b0, count);
+                     rss += res.squaredNorm();
+                     add_gram(rows, jtj);
+                     for (Eigen::Index j = 0; j < rows.cols(); ++j) jtr[j] += rows.col(j).dot(res);
+                   });
+    out.jtj.assign(npu * npu, 0.0);
+    out.jtr.assign(npu, 0.0);
+    for (std::size_t a = 0; a < npu; ++a) {
+      out.jtr[a] = jtr[static_cast<Eigen::Index>(a)];
+      for (std::size_t b = 0; b <= a; ++b) {
+        out.jtj[a * npu + b] = jtj(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+      }
+    }
+    out.rss = rss;
+  };
+  Part a, b;
   const std::size_t mid = x.size() / 2;
   std::thread worker([&] { part(mid, x.size(), b); });
   part(0, mid, a);
   worker.join();
-  a.jtj += b.jtj;
-  a.jtr += b.jtr;
-  a.rss += b.rss;
-  a.jtj = a.jtj.selfadjointView<Eigen::Lower>();
-  return a;
+  NormalEquations ne;
+  ne.jtj.resize(np, np);
+  ne.jtr.resize(np);
+  for (std::size_t i = 0; i < npu; ++i) {
+    ne.jtr[static_cast<Eigen::Index>(i)] = a.jtr[i] + b.jtr[i];
+    for (std::size_t j = 0; j <= i; ++j) {
+      const double v = a.jtj[i * npu + j] + b.jtj[i * npu + j];
+      ne.jtj(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v;
+      ne.jtj(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = v;
+    }
+  }
+  ne.rss = a.rss + b.rss;
+  return ne;
 }
 
 // The linearised problem compressed to P residuals: r_c(p) = R (p - p_hat) with R^T R = J^T J.
@@ -111,53 +255,58 @@ class CompressedCost final : public ceres::CostFunction {
 
 class DecayCost final : public ceres::CostFunction {
  public:
-  DecayCost(std::span<const double> tau, std::span<const double> x, Layout layout)
-      : tau_(tau), x_(x), layout_(layout) {
+  DecayCost(Grid grid, std::span<const double> x, Layout layout) : grid_(grid), x_(x), layout_(layout) {
     set_num_residuals(static_cast<int>(x.size()));
     mutable_parameter_block_sizes()->push_back(layout.size());
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    const double* p = parameters[0];
     const auto np = static_cast<std::size_t>(layout_.size());
     double* jac = (jacobians != nullptr) ? jacobians[0] : nullptr;
-    for (std::size_t i = 0; i < x_.size(); ++i) {
-      residuals[i] = model_row(tau_[i], p, layout_, jac != nullptr ? jac + i * np : nullptr) - x_[i];
-      // A step to a non-finite model is refused, so that the solver shortens it.
-      if (!std::isfinite(residuals[i])) return false;
-    }
-    return true;
+    bool finite = true;
+    for_each_block(grid_, 0, x_.size(), parameters[0], layout_, jac != nullptr,
+                   [&](std::size_t b0, Eigen::Index count, const BlockVector& model, const BlockMatrix& rows) {
+                     Eigen::Map<Eigen::VectorXd> r(residuals + b0, count);
+                     r = model - Eigen::Map<const Eigen::VectorXd>(x_.data() + b0, count);
+                     finite &= r.allFinite();
+                     if (jac != nullptr) {
+                       using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+                       Eigen::Map<RowMajor>(jac + b0 * np, count, static_cast<Eigen::Index>(np)) = rows;
+                     }
+                   });
+    // A step to a non-finite model is refused, so that the solver shortens it.
+    return finite;
   }
 
  private:
-  std::span<const double> tau_;
+  Grid grid_;
   std::span<const double> x_;
   Layout layout_;
 };
 
 // Linear least squares for the amplitudes and offset (and drift) with the modes' (w_n, zeta)
 // held fixed; writes them into p and returns the residual sum of squares.
-double solve_linear(std::span<const double> tau, std::span<const double> x, const Layout& layout,
-                    std::vector<double>& p) {
+double solve_linear(const Grid& g, std::span<const double> x, const Layout& layout, std::vector<double>& p) {
   const int nl = 2 * layout.modes + 1 + (layout.drift ? 1 : 0);
   Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(nl, nl);
   Eigen::VectorXd atb = Eigen::VectorXd::Zero(nl);
-  Eigen::VectorXd row(nl);
   double btb = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    for (int m = 0; m < layout.modes; ++m) {
-      const FreeBasis b =
-          free_basis(tau[i], std::exp(p[kPerMode * m]), std::exp(p[kPerMode * m + 1]));
-      row[2 * m] = b.ec;
-      row[2 * m + 1] = b.es;
-    }
-    row[2 * layout.modes] = 1.0;
-    if (layout.drift) row[2 * layout.modes + 1] = tau[i];
-    ata.selfadjointView<Eigen::Lower>().rankUpdate(row);
-    atb += row * x[i];
-    btb += x[i] * x[i];
-  }
+  BlockMatrix a(kBlock, nl);
+  // The linear columns are the model's gradient with respect to (a_m, b_m, c0, c1).
+  for_each_block(g, 0, x.size(), p.data(), layout, true,
+                 [&](std::size_t b0, Eigen::Index count, const BlockVector&, const BlockMatrix& rows) {
+                   a.resize(count, nl);
+                   for (int m = 0; m < layout.modes; ++m) {
+                     a.col(2 * m) = rows.col(kPerMode * m + 2);
+                     a.col(2 * m + 1) = rows.col(kPerMode * m + 3);
+                   }
+                   a.rightCols(nl - 2 * layout.modes) = rows.rightCols(nl - 2 * layout.modes);
+                   const Eigen::Map<const Eigen::VectorXd> xb(x.data() + b0, count);
+                   add_gram(a, ata);
+                   for (Eigen::Index j = 0; j < nl; ++j) atb[j] += a.col(j).dot(xb);
+                   btb += xb.squaredNorm();
+                 });
   ata = ata.selfadjointView<Eigen::Lower>();
   // Equilibrate the columns before solving: ES has units of time, EC none.
   Eigen::VectorXd s = ata.diagonal().cwiseSqrt();
@@ -185,9 +334,7 @@ double profile_rss(std::span<const double> time_s, std::span<const double> x,
   std::vector<double> p(static_cast<std::size_t>(layout.size()), 0.0);
   p[0] = std::log(kTwoPi * natural_frequency_hz);
   p[1] = std::log(damping_ratio);
-  std::vector<double> tau(time_s.size());
-  for (std::size_t i = 0; i < tau.size(); ++i) tau[i] = time_s[i] - time_s[0];
-  return solve_linear(tau, x, layout, p);
+  return solve_linear(make_grid(time_s), x, layout, p);
 }
 
 Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::span<const double> x,
@@ -212,8 +359,7 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
 
   DecayFitResult r;
   r.start_time_s = time_s[0];
-  std::vector<double> tau(n);
-  for (std::size_t i = 0; i < n; ++i) tau[i] = time_s[i] - time_s[0];
+  const Grid grid = make_grid(time_s);
 
   std::vector<double> p(np, 0.0);
   for (int m = 0; m < layout.modes; ++m) {
@@ -226,27 +372,30 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
   // polish the estimate to the full-data optimum. The subset keeps >= 4 samples per period.
   std::size_t stride = 1;
   if (n > kDirectFitSamples) {
-    const double fs = static_cast<double>(n - 1) / std::max(tau[n - 1], 1e-300);
+    const double fs = static_cast<double>(n - 1) / std::max(grid.tau(n - 1), 1e-300);
     double f_max = options.initial.natural_frequency_hz;
     for (const auto& g : options.extra_modes) f_max = std::max(f_max, g.natural_frequency_hz);
     const auto alias_limit = static_cast<std::size_t>(std::max(1.0, std::floor(fs / (4.0 * f_max))));
     stride = std::min((n + kDirectFitSamples - 1) / kDirectFitSamples, alias_limit);
   }
-  std::vector<double> tau_s, x_s;
+  std::vector<double> t_s, x_s;
   if (stride > 1) {
+    t_s.reserve(n / stride + 1);
+    x_s.reserve(n / stride + 1);
     for (std::size_t i = 0; i < n; i += stride) {
-      tau_s.push_back(tau[i]);
+      t_s.push_back(time_s[i]);
       x_s.push_back(x[i]);
     }
   }
-  const std::span<const double> tau_fit = stride > 1 ? std::span<const double>(tau_s) : std::span<const double>(tau);
+  Grid grid_fit = grid;
+  if (stride > 1) grid_fit = Grid{t_s, grid.dt * static_cast<double>(stride)};
   const std::span<const double> x_fit = stride > 1 ? std::span<const double>(x_s) : x;
-  solve_linear(tau_fit, x_fit, layout, p);
+  solve_linear(grid_fit, x_fit, layout, p);
 
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  problem.AddResidualBlock(new DecayCost(tau_fit, x_fit, layout), nullptr, p.data());
+  problem.AddResidualBlock(new DecayCost(grid_fit, x_fit, layout), nullptr, p.data());
   // Keep every mode within two decades of its start and zeta in [1e-8, 1e3]: the model is
   // finite there, and a fit that runs into a bound is reported as such.
   for (int m = 0; m < layout.modes; ++m) {
@@ -265,6 +414,11 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
   so.function_tolerance = options.function_tolerance;
   so.gradient_tolerance = 1e-16;
   so.parameter_tolerance = 1e-14;
+  if (stride > 1) {
+    // The subset's optimum is only the start of the polish on all samples: a few iterations do.
+    so.function_tolerance = std::max(so.function_tolerance, 1e-9);
+    so.parameter_tolerance = 1e-9;
+  }
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
@@ -278,20 +432,25 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
   double rss = 2.0 * summary.final_cost;
 
   std::vector<double> cov(np * np, std::numeric_limits<double>::quiet_NaN());
+  NormalEquations ne;
   if (stride > 1) {
-    NormalEquations ne = accumulate(tau, x, layout, p);
+    ne = accumulate(grid, x, layout, p);
     for (int it = 0; it < 6; ++it) {
       const Eigen::VectorXd sc = ne.jtj.diagonal().cwiseSqrt().cwiseMax(1e-300);
       const Eigen::MatrixXd a = sc.cwiseInverse().asDiagonal() * ne.jtj * sc.cwiseInverse().asDiagonal();
       const Eigen::VectorXd step = -(sc.cwiseInverse().asDiagonal() *
                                      a.ldlt().solve(sc.cwiseInverse().asDiagonal() * ne.jtr));
       if (!step.allFinite()) break;
+      // Done when the remaining step is below a thousandth of a standard error (its length in
+      // the metric J^T J, against the residual variance): no pass is spent to confirm it.
+      const double s2 = ne.rss / static_cast<double>(n - np);
+      if (step.dot(ne.jtj * step) <= 1e-6 * s2) break;
       double lambda = 1.0;
       bool accepted = false;
       for (int k = 0; k < 6 && !accepted; ++k, lambda *= 0.5) {
         std::vector<double> q = p;
         for (std::size_t j = 0; j < np; ++j) q[j] += lambda * step[static_cast<Eigen::Index>(j)];
-        NormalEquations trial = accumulate(tau, x, layout, q);
+        NormalEquations trial = accumulate(grid, x, layout, q);
         if (std::isfinite(trial.rss) && trial.rss <= ne.rss) {
           accepted = true;
           const bool small = (ne.rss - trial.rss) <= 1e-12 * ne.rss;
@@ -305,35 +464,32 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
     rss = ne.rss;
     r.termination += " Then Gauss-Newton on all " + std::to_string(n) + " samples (Ceres fitted every " +
                      std::to_string(stride) + "th).";
-    // Standard errors: ceres::Covariance of the linearised full-record problem, compressed to
-    // P residuals R (p - p_hat) with R^T R = J^T J (Cholesky): the same (J^T J)^-1.
-    Eigen::LLT<Eigen::MatrixXd> llt(ne.jtj);
-    if (llt.info() == Eigen::Success) {
+  } else {
+    ne = accumulate(grid, x, layout, p);
+  }
+  // Standard errors: ceres::Covariance of the linearised problem compressed to P residuals
+  // R (p - p_hat) with R^T R = J^T J (R = Lambda^1/2 V^T from J^T J's eigenvectors): the same
+  // pseudo-inverse (J^T J)^+ as the full Jacobian's (its singular values are R's), at O(P^3)
+  // instead of an SVD of the N x P Jacobian.
+  if (ne.jtj.allFinite()) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(ne.jtj);
+    if (eig.info() == Eigen::Success) {
+      const Eigen::MatrixXd root =
+          eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
       std::vector<double> p_hat = p;
       ceres::Problem::Options po;
       po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
       ceres::Problem compressed(po);
-      compressed.AddResidualBlock(new CompressedCost(llt.matrixU(), p_hat), nullptr, p_hat.data());
+      compressed.AddResidualBlock(new CompressedCost(root, p_hat), nullptr, p_hat.data());
       ceres::Covariance::Options co;
       co.algorithm_type = ceres::DENSE_SVD;
-      co.null_space_rank = -1;
+      co.null_space_rank = -1;  // pseudo-inverse: a nuisance direction that is not identified
       ceres::Covariance covariance(co);
       std::vector<std::pair<const double*, const double*>> blocks{{p_hat.data(), p_hat.data()}};
       if (covariance.Compute(blocks, &compressed)) {
         covariance.GetCovarianceBlock(p_hat.data(), p_hat.data(), cov.data());
         r.covariance_ok = true;
       }
-    }
-  } else {
-    // Standard errors: ceres::Covariance of the fitted problem, (J^T J)^-1.
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;  // pseudo-inverse: a nuisance direction that is not identified
-    ceres::Covariance covariance(co);
-    std::vector<std::pair<const double*, const double*>> blocks{{p.data(), p.data()}};
-    if (covariance.Compute(blocks, &problem)) {
-      covariance.GetCovarianceBlock(p.data(), p.data(), cov.data());
-      r.covariance_ok = true;
     }
   }
 
@@ -374,6 +530,31 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
 
 std::vector<double> evaluate_free_decay(const DecayFitResult& fit, std::span<const double> time_s) {
   std::vector<double> y(time_s.size());
+  const Grid grid = make_grid(time_s);
+  if (grid.dt > 0.0 && time_s.front() == fit.start_time_s) {
+    // The fit's own parameters (ln w_n, ln zeta, a = d0, b = v0 + zeta w_n d0; c0, c1).
+    const Layout layout{1 + static_cast<int>(fit.extra_modes.size()), fit.drift_per_s != 0.0};
+    std::vector<double> p(static_cast<std::size_t>(layout.size()), 0.0);
+    auto put = [&](int m, const ModeFit& f) {
+      const double wn = kTwoPi * f.natural_frequency_hz;
+      p[kPerMode * m] = std::log(wn);
+      p[kPerMode * m + 1] = std::log(f.damping_ratio);
+      p[kPerMode * m + 2] = f.initial_displacement;
+      p[kPerMode * m + 3] = f.initial_velocity + f.damping_ratio * wn * f.initial_displacement;
+    };
+    put(0, fit.mode);
+    for (std::size_t k = 0; k < fit.extra_modes.size(); ++k) put(static_cast<int>(k + 1), fit.extra_modes[k]);
+    p[static_cast<std::size_t>(layout.offset_index())] = fit.offset;
+    if (layout.drift) p[static_cast<std::size_t>(layout.offset_index() + 1)] = fit.drift_per_s;
+    const bool finite = std::all_of(p.begin(), p.end(), [](double v) { return std::isfinite(v); });
+    if (finite) {
+      for_each_block(grid, 0, y.size(), p.data(), layout, false,
+                     [&](std::size_t b0, Eigen::Index count, const BlockVector& model, const BlockMatrix&) {
+                       Eigen::Map<Eigen::VectorXd>(y.data() + b0, count) = model;
+                     });
+      return y;
+    }
+  }
   for (std::size_t i = 0; i < y.size(); ++i) {
     const double t = time_s[i] - fit.start_time_s;
     double v = fit.offset + fit.drift_per_s * t;

@@ -287,9 +287,25 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
 
   // 5. Half-cycle peaks and log decrement, on a signal isolated around the dominant mode when
   //    other modes or strong noise would corrupt the peaks.
+  //    Only over the decay's extent: up to the last stretch of about a period whose largest
+  //    excursion exceeds 6 noise std (noise alone practically never does), and three times as
+  //    far again, so that a long record whose decay ends early costs no more than its decay.
+  std::size_t k_search = n;
+  if (sigma > 0.0) {
+    const std::size_t block = std::max<std::size_t>(
+        16, std::isfinite(f_dom) ? static_cast<std::size_t>(fs / f_dom) : 16);
+    std::size_t last = k0;
+    for (std::size_t b = k0; b < n; b += block) {
+      const std::size_t e = std::min(n, b + block);
+      double m = 0.0;
+      for (std::size_t i = b; i < e; ++i) m = std::max(m, std::abs(d[i]));
+      if (m > 6.0 * sigma) last = e;
+    }
+    k_search = std::min(n, last + 3 * (last - k0) + 4 * block);
+  }
   std::vector<double> isolated;
-  std::span<const double> p_sig(d.data() + k0, n - k0);
-  const std::span<const double> t_win0(t_all.data() + k0, n - k0);
+  std::span<const double> p_sig(d.data() + k0, k_search - k0);
+  const std::span<const double> t_win0(t_all.data() + k0, k_search - k0);
   double p_sigma = sigma;
   if (std::isfinite(f_dom) && !opt.band && (!extra.empty() || amp0 < 30.0 * sigma)) {
     const double lo = std::max(iso_lo, 0.6 * f_dom), hi = std::min(iso_hi, 1.4 * f_dom);
@@ -350,7 +366,9 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     // frequency for a long record, so the start must be within a fraction of that.
     const double span = tw.back() - tw.front();
     const double df = 0.2 / span;
-    const Strided sub = strided(tw, xw, fs, 1.2 * start.natural_frequency_hz, 1u << 14);
+    // A subset of 2^14 samples, as sparse as that takes: the search spans +-1/T, far less
+    // than the spacing fs / stride of the aliases an undersampled subset has.
+    const Strided sub = strided(tw, xw, fs, 0.0, 1u << 14);
     ModeGuess best = start;
     double best_rss = std::numeric_limits<double>::infinity();
     for (int i = -5; i <= 5; ++i) {
@@ -393,11 +411,15 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   // Not for a visibly nonlinear record: its residual holds distortion, not modes.
   while (!opt.band && oscillating && harmonic == 0.0 && fit->converged && fit->nrmse > 1e-6 &&
          fo.extra_modes.size() < 2) {
-    const std::vector<double> model = evaluate_free_decay(*fit, tw);
-    std::vector<double> res(xw.size());
-    for (std::size_t i = 0; i < res.size(); ++i) res[i] = xw[i] - model[i];
-    const Spectrum rs = amplitude_spectrum(res, fs, decay_spectrum_options());
-    const auto rp = spectral_peaks(rs, 3.0 / (tw.back() - tw.front()), fs / 2, 60, 0.0);
+    // The residual of the window's first (at most) 2^16 samples, where the modes are largest:
+    // as for the first spectrum, O(1) for long records.
+    const std::size_t rn = std::min(xw.size(), kSpectrumSamples);
+    std::vector<double> res = evaluate_free_decay(*fit, tw.subspan(0, rn));
+    for (std::size_t i = 0; i < rn; ++i) res[i] = xw[i] - res[i];
+    SpectrumOptions ro = decay_spectrum_options();
+    ro.zero_pad_factor = 2;  // a candidate's frequency only starts its fit
+    const Spectrum rs = amplitude_spectrum(res, fs, ro);
+    const auto rp = spectral_peaks(rs, 3.0 / (tw[rn - 1] - tw.front()), fs / 2, 60, 0.0);
     const double fm = fit->mode.natural_frequency_hz;
     const double rfloor = median(rs.magnitude);
     const SpectralPeak* cand = nullptr;
@@ -411,7 +433,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
         break;
       }
     }
-    if (cand == nullptr || cand->magnitude < 12.0 * rfloor) break;
+      if (cand == nullptr || cand->magnitude < 12.0 * rfloor) break;
     DecayFitOptions fo2 = fo;
     fo2.initial = {fit->mode.natural_frequency_hz, fit->mode.damping_ratio};
     fo2.extra_modes.clear();
@@ -477,8 +499,8 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     if (fd_fit * (tw[split] - tw.front()) >= min_cycles && fd_fit * (tw.back() - tw[split]) >= min_cycles) {
       double f_top = f.mode.natural_frequency_hz;
       for (const auto& m : f.extra_modes) f_top = std::max(f_top, m.natural_frequency_hz);
-      const Strided a = strided(tw.subspan(0, split), xw.subspan(0, split), fs, f_top, 1u << 16);
-      const Strided b = strided(tw.subspan(split), xw.subspan(split), fs, f_top, 1u << 16);
+      const Strided a = strided(tw.subspan(0, split), xw.subspan(0, split), fs, f_top, 1u << 13);
+      const Strided b = strided(tw.subspan(split), xw.subspan(split), fs, f_top, 1u << 13);
       auto early = fit_free_decay(a.t, a.x, so);
       auto late = fit_free_decay(b.t, b.x, so);
       if (early && late && early->covariance_ok && late->covariance_ok && early->converged && late->converged) {
