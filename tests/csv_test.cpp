@@ -7,7 +7,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <bit>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <random>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -262,6 +267,54 @@ TEST(CsvDialect, FileWithBomCrLfCommentsAndNoFinalNewline) {
 
 // ---------------------------------------------------------------------------
 // Header units
+
+// The parser's fast path for plain decimals (m / 10^k) must give exactly std::from_chars'
+// value, and hand everything else (long mantissas, large exponents) over unchanged.
+TEST(CsvNumbers, EveryCellEqualsFromChars) {
+  std::mt19937_64 rng(20261215);
+  std::uniform_real_distribution<double> mag(-12.0, 12.0);
+  const char* formats[] = {"%.0f", "%.3f", "%.6f", "%.7f", "%.12f", "%.17g", "%.15g", "%g",
+                           "%.3e", "%.16e", "%.9E", "%a"};
+  std::vector<std::string> cells = {"0",     "-0",      "0.0",    "1.",      ".5",  "-.25",
+                                    "1e22",  "1e23",    "1e-22",  "1e-23",   "4.9e-324", "123456789012345",
+                                    "9007199254740993", "1234567890123456789012", "0.000000000000000000000001"};
+  for (int i = 0; i < 4000; ++i) {
+    const double v = std::pow(10.0, mag(rng)) * (i % 2 ? -1.0 : 1.0);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, formats[i % std::size(formats)], v);
+    if (std::string_view(buf).find('x') != std::string_view::npos) continue;  // %a: not CSV
+    cells.emplace_back(buf);
+  }
+  std::string text = "x\n";
+  for (const auto& c : cells) text += c + "\n";
+  const Table t = parse_ok(text);
+  ASSERT_EQ(t.columns.size(), 1u);
+  ASSERT_EQ(t.columns[0].size(), cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    double want = 0.0;
+    std::from_chars(cells[i].data(), cells[i].data() + cells[i].size(), want);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(t.columns[0][i]), std::bit_cast<std::uint64_t>(want))
+        << cells[i];
+  }
+  // Decimal comma: the same values with ',' as the decimal mark.
+  std::string comma = "a;b\n";
+  for (std::size_t i = 0; i < 200; ++i) {
+    std::string c = cells[i];
+    std::replace(c.begin(), c.end(), '.', ',');
+    comma += "1;" + c + "\n";
+  }
+  CsvOptions o;
+  o.delimiter = ';';
+  o.decimal_comma = true;
+  const Table tc = parse_ok(comma, o);
+  ASSERT_EQ(tc.columns.size(), 2u);
+  for (std::size_t i = 0; i < 200; ++i) {
+    double want = 0.0;
+    std::from_chars(cells[i].data(), cells[i].data() + cells[i].size(), want);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(tc.columns[1][i]), std::bit_cast<std::uint64_t>(want))
+        << cells[i];
+  }
+}
 
 TEST(CsvTimeUnits, TimeHeaders) {
   const std::pair<const char*, double> cases[] = {

@@ -441,10 +441,10 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
       const Eigen::VectorXd step = -(sc.cwiseInverse().asDiagonal() *
                                      a.ldlt().solve(sc.cwiseInverse().asDiagonal() * ne.jtr));
       if (!step.allFinite()) break;
-      // Done when the remaining step is below a thousandth of a standard error (its length in
+      // Done when the remaining step is below a hundredth of a standard error (its length in
       // the metric J^T J, against the residual variance): no pass is spent to confirm it.
       const double s2 = ne.rss / static_cast<double>(n - np);
-      if (step.dot(ne.jtj * step) <= 1e-6 * s2) break;
+      if (step.dot(ne.jtj * step) <= 1e-4 * s2) break;
       double lambda = 1.0;
       bool accepted = false;
       for (int k = 0; k < 6 && !accepted; ++k, lambda *= 0.5) {

@@ -492,6 +492,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     const auto split = static_cast<std::size_t>(
         std::lower_bound(tw.begin(), tw.end(), t_split) - tw.begin());
     DecayFitOptions so = fo;
+    so.function_tolerance = 1e-10;  // started at the whole window's optimum: a few steps do
     so.initial = {f.mode.natural_frequency_hz, f.mode.damping_ratio};
     so.extra_modes.clear();
     for (const auto& m : f.extra_modes) so.extra_modes.push_back({m.natural_frequency_hz, m.damping_ratio});

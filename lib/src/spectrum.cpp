@@ -13,7 +13,8 @@
 namespace sdofid {
 namespace {
 
-// Owns an r2c or c2r plan and its buffers; plan creation and destruction take the planner lock.
+// Owns an r2c plan, a c2r plan made on first use (planning costs more than a transform of
+// these sizes), and their buffers; plan creation and destruction take the planner lock.
 class RealFft {
  public:
   explicit RealFft(std::size_t n) : n_(n) {
@@ -21,13 +22,12 @@ class RealFft {
     out_ = fftw_alloc_complex(n / 2 + 1);
     std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
     forward_ = fftw_plan_dft_r2c_1d(static_cast<int>(n), in_, out_, FFTW_ESTIMATE);
-    backward_ = fftw_plan_dft_c2r_1d(static_cast<int>(n), out_, in_, FFTW_ESTIMATE);
   }
   ~RealFft() {
     {
       std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
       fftw_destroy_plan(forward_);
-      fftw_destroy_plan(backward_);
+      if (backward_ != nullptr) fftw_destroy_plan(backward_);
     }
     fftw_free(in_);
     fftw_free(out_);
@@ -38,7 +38,14 @@ class RealFft {
   double* real() { return in_; }
   std::complex<double>* spectrum() { return reinterpret_cast<std::complex<double>*>(out_); }
   void forward() { fftw_execute(forward_); }
-  void backward() { fftw_execute(backward_); }  // unnormalised: scales by n
+  void backward() {  // unnormalised: scales by n; overwrites spectrum()
+    if (backward_ == nullptr) {
+      // FFTW_ESTIMATE plans without touching the arrays, so the spectrum survives planning.
+      std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
+      backward_ = fftw_plan_dft_c2r_1d(static_cast<int>(n_), out_, in_, FFTW_ESTIMATE);
+    }
+    fftw_execute(backward_);
+  }
   std::size_t size() const { return n_; }
 
  private:
@@ -80,7 +87,9 @@ Spectrum amplitude_spectrum(std::span<const double> x, double fs, const Spectrum
   Spectrum s;
   const std::size_t n = x.size();
   if (n < 2 || !(fs > 0.0)) return s;
-  const std::size_t nfft = good_fft_size(n * std::max<std::size_t>(1, options.zero_pad_factor));
+  // Zero-padded anyway, so a power of two: FFTW plans those fastest.
+  std::size_t nfft = 1;
+  while (nfft < n * std::max<std::size_t>(1, options.zero_pad_factor)) nfft <<= 1;
   RealFft fft(nfft);
   double* in = fft.real();
   double mean = 0.0;
