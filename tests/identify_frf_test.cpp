@@ -13,9 +13,11 @@
 #include <vector>
 
 #include "nlohmann/json.hpp"
+#include "sdofid/crlb.hpp"
 #include "sdofid/frf.hpp"
 #include "sdofid/half_power.hpp"
 #include "sdofid/identify.hpp"
+#include "sdofid/simulate.hpp"
 
 namespace sdofid {
 namespace {
@@ -160,6 +162,10 @@ TEST(IdentifyFrf, Refusals) {
   std::normal_distribution<double> n01;
   for (Complex& h : noisy.response) h += Complex(0.02 * n01(rng), 0.02 * n01(rng));
   refused(noisy, {}, "no resonance");
+  // Louder noise, whose highest lines stand well above their neighbours: the fit decides.
+  FrfRecord loud = flat;
+  for (Complex& h : loud.response) h += Complex(0.3 * n01(rng), 0.3 * n01(rng));
+  refused(loud, {}, "no resonance");
 
   // A band on the flank of a resonance holds no peak; a band of 5 lines is too short.
   const FrfRecord rec = make_record(FrfModel::kReceptance, 10.0, 0.02, 1.0, 20.0, 0.05);
@@ -181,6 +187,45 @@ TEST(IdentifyFrf, Refusals) {
   FrfRecord backwards = rec;
   std::swap(backwards.frequency_hz[3], backwards.frequency_hz[4]);
   EXPECT_EQ(identify_frf(backwards, {}).error().code, ErrorCode::kMalformedInput);
+}
+
+// At 10 dB SNR (peak |H| 3.2 noise std) no single line stands out, but 160 lines hold the
+// resonance: it is identified every time, near the Cramer-Rao bound, with honest errors.
+TEST(IdentifyFrf, LowSnrManyLinesIsIdentifiedNearTheBound) {
+  FrfSimulation sim;
+  sim.natural_frequency_hz = 10.0;
+  sim.damping_ratio = 0.05;
+  sim.min_frequency_hz = 10.0 * (1 - 8 * 0.05);
+  sim.max_frequency_hz = 10.0 * (1 + 8 * 0.05);
+  sim.lines = 161;
+  double peak = 0.0;
+  for (std::size_t j = 0; j < sim.lines; ++j) {
+    const double f = sim.min_frequency_hz + j * (sim.max_frequency_hz - sim.min_frequency_hz) / 160.0;
+    peak = std::max(peak, std::abs(frf_shape(sim.model, f / 10.0, 0.05)));
+  }
+  sim.noise_std = peak / std::pow(10.0, 10.0 / 20.0);
+  const CrlbResult bound = crlb_frf(frf_crlb_input(sim));
+  const int reps = 60;
+  int identified = 0, covered_fn = 0, covered_zeta = 0;
+  double ss_fn = 0.0, ss_zeta = 0.0;
+  for (int k = 0; k < reps; ++k) {
+    sim.seed = 1000 + static_cast<std::uint64_t>(k);
+    auto id = identify_frf(simulate_frf(sim), {});
+    if (!id) continue;
+    ++identified;
+    const Estimate& e = id->recommended;
+    const double ef = e.natural_frequency_hz - 10.0, ez = e.damping_ratio - 0.05;
+    ss_fn += ef * ef;
+    ss_zeta += ez * ez;
+    covered_fn += std::abs(ef) <= 1.96 * e.natural_frequency_hz_std;
+    covered_zeta += std::abs(ez) <= 1.96 * e.damping_ratio_std;
+  }
+  EXPECT_EQ(identified, reps);
+  ASSERT_GT(identified, 0);
+  EXPECT_LT(std::sqrt(ss_fn / identified) / bound.std_fn_hz, 1.5);
+  EXPECT_LT(std::sqrt(ss_zeta / identified) / bound.std_zeta, 1.5);
+  EXPECT_GE(covered_fn, identified * 85 / 100);
+  EXPECT_GE(covered_zeta, identified * 85 / 100);
 }
 
 TEST(IdentifyFrf, UnresolvedHalfPowerBandIsFlaggedButTheFitIsExact) {

@@ -33,7 +33,8 @@ constexpr std::size_t kMinLines = 7;          // fewer lines in the band: refuse
 constexpr double kBandHalfWidths = 4.0;       // automatic band: peak +- 4 bandwidths ...
 constexpr std::size_t kMinHalfLines = 15;     // ... and at least +- 15 lines
 constexpr double kMinPeakToBase = 1.1;        // a resonance rises 10 % above its bases ...
-constexpr double kMinProminenceSigmas = 8.0;  // ... and 8 noise std above the higher base
+constexpr double kMinProminenceSigmas = 3.0;  // ... and 3 noise std above the higher base;
+constexpr double kMinResonanceF = 20.0;       // then the fit must explain it (F ratio)
 constexpr double kPhaseWarningDeg = 45.0;     // |arg G| beyond this: model phase disagrees
 constexpr double kLowCoherence = 0.6;
 
@@ -419,6 +420,26 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
         fit = std::move(real);
         real_gain = true;
       }
+    }
+  }
+
+  // Is there a resonance at all? A noisy FRF's highest line can look like a peak; the fitted
+  // resonance must explain the band's variation about its mean (the null model, 2 parameters,
+  // 1 for magnitudes) significantly: F = R^2 / (1 - R^2) (N - p) / (p - p0). This, not the
+  // height of a single line, decides, so a low-SNR FRF with many lines is still identified.
+  if (fit) {
+    const double p0 = frf.has_phase ? 2.0 : 1.0;
+    const double p = static_cast<double>(fit->parameters);
+    const double dof = static_cast<double>(fit->residuals) - p;
+    const double r2 = std::clamp(fit->r_squared, 0.0, 1.0 - 1e-300);
+    const double f_ratio = p > p0 && dof > 0.0 ? r2 / (1.0 - r2) * dof / (p - p0) : 0.0;
+    if (!(f_ratio > kMinResonanceF)) {
+      return make_error(ErrorCode::kNotIdentifiable,
+                        "no resonance" + std::string(options.band ? " in the band" : "") +
+                            ": the best-fitting resonance explains only " + num(100.0 * r2, 3) +
+                            " % of the FRF's variation there (F = " + num(f_ratio, 3) +
+                            ", needs " + num(kMinResonanceF, 2) + "): noise without a resonance?",
+                        src);
     }
   }
 
