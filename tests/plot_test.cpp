@@ -152,7 +152,7 @@ TEST(Plot, FreeDecayFigureHasEveryPanelAndTheNumbers) {
        {"Record and analysed window", "Analysed window: data, fitted response and envelope",
         "Residual", "ln(peak) against cycle", "Damping ratio against amplitude", "time [s]",
         "cycle k", "ln(peak height)", "damping ratio \u03b6", "envelope", "analysed window",
-        "fit (time_fit)", "per amplitude class", "residual rms"}) {
+        "fit (time_fit)", "per amplitude class", "residual rms", "half-cycle peaks"}) {
     EXPECT_TRUE(has(text, s)) << s;
   }
   // f_n and zeta with their standard errors, as identified.

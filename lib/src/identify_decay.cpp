@@ -530,10 +530,20 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     e.natural_frequency_hz = ld->damped_frequency_hz /
                              std::sqrt(1.0 - ld->damping_ratio_n_cycles * ld->damping_ratio_n_cycles);
     e.numbers = {{"cycles", static_cast<double>(ld->cycles)}, {"delta", ld->delta_n_cycles}};
+    // The half-cycle peaks in the analysed window, in the record's units (on the equilibrium
+    // line), for plots: the heights the decrement was taken from.
+    std::vector<double> peak_t, peak_x;
+    for (const Peak& p : peaks) {
+      if (p.time_s > tw.back()) break;
+      peak_t.push_back(p.time_s);
+      peak_x.push_back(p.value + line.a + line.b * (p.time_s - t_all[0]));
+    }
     e.series = {{"cycle_amplitude", ld->cycle_amplitude},
                 {"cycle_delta", ld->cycle_delta},
                 {"cycle_damping_ratio", ld->cycle_damping_ratio},
-                {"cycle_period_s", ld->cycle_period_s}};
+                {"cycle_period_s", ld->cycle_period_s},
+                {"peak_time_s", std::move(peak_t)},
+                {"peak_record_value", std::move(peak_x)}};
     id.estimates.push_back(e);
 
     Estimate r;

@@ -489,6 +489,7 @@ constexpr const char* kEnvelope = "#2ca02c";
 constexpr const char* kResidual = "#7f7f7f";
 constexpr const char* kBand = "#9ecae1";
 constexpr const char* kRule = "#d62728";
+constexpr const char* kPeak = "#9467bd";
 
 Style data_style(bool markers = false) {
   Style s;
@@ -546,6 +547,24 @@ std::vector<Panel> free_decay_panels(const Identification& id, const PlotExtras&
       Style fs = fit_style();
       fs.width = 1.3;
       p.curves.push_back({c.x, c.fit, fs, "fit (" + id.recommended.method + ")"});
+    }
+    // The half-cycle peaks the log decrement used.
+    const auto* pt = series(find_estimate(id, "log_decrement"), "peak_time_s");
+    const auto* px = series(find_estimate(id, "log_decrement"), "peak_record_value");
+    if (pt && px && !pt->empty() && pt->size() == px->size()) {
+      Style ps;
+      ps.color = kPeak;
+      ps.line = false;
+      ps.marker = 5;
+      // Thousands of peaks would be a solid band of markers (and a large file): every k-th.
+      const std::size_t k = (pt->size() + 599) / 600;
+      Curve pc{{}, {}, ps, k > 1 ? "half-cycle peaks (every " + std::to_string(k) + "th)"
+                                 : std::string("half-cycle peaks (log decrement)")};
+      for (std::size_t i = 0; i < pt->size(); i += k) {
+        pc.x.push_back((*pt)[i]);
+        pc.y.push_back((*px)[i]);
+      }
+      p.curves.push_back(std::move(pc));
     }
     // Envelope offset + drift t +- A exp(-zeta w_n t) of the fitted mode
     // (THEORY.md section 2): x(t) = d0 EC + (v0 + zeta w_n d0) ES has amplitude
