@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -41,6 +42,38 @@ TEST(Peaks, HysteresisIgnoresNoiseAroundTheBaseline) {
   ASSERT_FALSE(peaks.empty());
   for (const Peak& p : peaks) EXPECT_GT(std::abs(p.value), 0.05);
   EXPECT_LT(peaks.back().time_s, 1.3);  // e^{-3 t} = 0.05 at t = 1.0
+}
+
+TEST(Peaks, SlopedBaselineGivesThePeaksOfTheDetrendedSignal) {
+  // The decay of the test above riding on a drift 5 + 0.8 t: measured from that line, the
+  // peaks are those of the signal without it.
+  std::vector<double> t, x, flat;
+  for (int i = 0; i < 2000; ++i) {
+    t.push_back(i * 1e-3);
+    const double s = std::exp(-3.0 * t.back()) * std::cos(kTwoPi * 10 * t.back());
+    flat.push_back(s);
+    x.push_back(s + 5.0 + 0.8 * t.back());
+  }
+  PeakOptions o;
+  o.baseline = 5.0;
+  o.baseline_slope_per_s = 0.8;
+  o.hysteresis = 0.05;
+  const auto sloped = find_half_cycle_peaks(t, x, o);
+  const auto plain = find_half_cycle_peaks(t, flat, {0.0, 0.05});
+  ASSERT_GE(plain.size(), 10u);
+  ASSERT_EQ(sloped.size(), plain.size());
+  for (std::size_t k = 0; k < plain.size(); ++k) {
+    EXPECT_NEAR(sloped[k].time_s, plain[k].time_s, 1e-12);
+    EXPECT_NEAR(sloped[k].value, plain[k].value, 1e-12);
+  }
+  // Without the slope the drift biases every peak.
+  o.baseline_slope_per_s = 0.0;
+  const auto biased = find_half_cycle_peaks(t, x, o);
+  ASSERT_FALSE(biased.empty());
+  double worst = biased.size() == plain.size() ? 0.0 : 1.0;
+  for (std::size_t k = 0; k < std::min(biased.size(), plain.size()); ++k)
+    worst = std::max(worst, std::abs(biased[k].value - plain[k].value));
+  EXPECT_GT(worst, 0.1);
 }
 
 }  // namespace

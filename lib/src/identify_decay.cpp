@@ -192,20 +192,26 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
 
   // 2. Equilibrium line, spectrum, dominant mode, noise floor.
   const LineFit line = fit_line(t_all, x);
-  std::vector<double> d(n);
-  for (std::size_t i = 0; i < n; ++i) d[i] = x[i] - line.a - line.b * (t_all[i] - t_all[0]);
+  // The deviation from the equilibrium line, computed where needed: a long record is not
+  // copied (peak memory stays near the record's own size).
+  const auto equilibrium = [&](std::size_t i) { return line.a + line.b * (t_all[i] - t_all[0]); };
+  const auto dev = [&](std::size_t i) { return x[i] - equilibrium(i); };
+  const auto detrended = [&](std::size_t from, std::size_t to) {
+    std::vector<double> v(to - from);
+    for (std::size_t i = from; i < to; ++i) v[i - from] = dev(i);
+    return v;
+  };
   const double duration = t_all[n - 1] - t_all[0];
   // The spectrum of (at most) the first 2^16 samples from the first large excursion on: enough
   // to find the modes and the noise floor, and O(1) for long records.
   double dmax = 0.0;
-  for (std::size_t i = 0; i < n; ++i) dmax = std::max(dmax, std::abs(d[i]));
+  for (std::size_t i = 0; i < n; ++i) dmax = std::max(dmax, std::abs(dev(i)));
   std::size_t k80 = 0;
-  while (k80 + 1 < n && std::abs(d[k80]) < 0.8 * dmax) ++k80;
+  while (k80 + 1 < n && std::abs(dev(k80)) < 0.8 * dmax) ++k80;
   constexpr std::size_t kSpectrumSamples = 1u << 16;
   const std::size_t seg0 = n - k80 >= std::min<std::size_t>(n, kSpectrumSamples) ? k80 : n - std::min<std::size_t>(n, kSpectrumSamples);
   const std::size_t seg_n = std::min(n - seg0, kSpectrumSamples);
-  const Spectrum spec = amplitude_spectrum(std::span<const double>(d.data() + seg0, seg_n), fs,
-                                           decay_spectrum_options());
+  const Spectrum spec = amplitude_spectrum(detrended(seg0, seg0 + seg_n), fs, decay_spectrum_options());
   const double seg_duration = t_all[seg0 + seg_n - 1] - t_all[seg0];
   const double f_search_lo = opt.band ? opt.band->low_hz : 1.5 / seg_duration;
   const double f_search_hi = opt.band ? std::min(opt.band->high_hz, fs / 2) : fs / 2;
@@ -229,7 +235,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     const std::size_t need = std::max<std::size_t>(16, period);
     std::size_t run = 0, release = 0;
     for (std::size_t i = 0; i < k0; ++i) {
-      run = std::abs(d[i]) < quiet ? run + 1 : 0;
+      run = std::abs(dev(i)) < quiet ? run + 1 : 0;
       if (run >= need) release = i + 1;
     }
     k0 = release;
@@ -254,7 +260,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
                       "the largest excursion is at the end of the record: no decay follows it",
                       rec.source);
   }
-  const double amp0 = std::abs(d[k0]);
+  const double amp0 = std::abs(dev(k0));
   if (t_all[k0] - t_all[0] > 0.02 * duration) {
     id.warnings.push_back("skipped the first " + fmt("%.4g", t_all[k0] - t_all[0]) +
                           " s before the decay starts (pre-trigger or excitation)");
@@ -298,23 +304,26 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     for (std::size_t b = k0; b < n; b += block) {
       const std::size_t e = std::min(n, b + block);
       double m = 0.0;
-      for (std::size_t i = b; i < e; ++i) m = std::max(m, std::abs(d[i]));
+      for (std::size_t i = b; i < e; ++i) m = std::max(m, std::abs(dev(i)));
       if (m > 6.0 * sigma) last = e;
     }
     k_search = std::min(n, last + 3 * (last - k0) + 4 * block);
   }
+  //    Peaks are measured from the equilibrium line (or from zero in the isolated signal).
   std::vector<double> isolated;
-  std::span<const double> p_sig(d.data() + k0, k_search - k0);
+  std::span<const double> p_sig(x.data() + k0, k_search - k0);
   const std::span<const double> t_win0(t_all.data() + k0, k_search - k0);
   double p_sigma = sigma;
+  PeakOptions po;
+  po.baseline = equilibrium(k0);
+  po.baseline_slope_per_s = line.b;
   if (std::isfinite(f_dom) && !opt.band && (!extra.empty() || amp0 < 30.0 * sigma)) {
     const double lo = std::max(iso_lo, 0.6 * f_dom), hi = std::min(iso_hi, 1.4 * f_dom);
-    isolated = bandpass(p_sig, fs, lo, hi, 0.2);
+    isolated = bandpass(detrended(k0, k_search), fs, lo, hi, 0.2);
     p_sig = isolated;
     p_sigma = sigma * std::sqrt(std::min(1.0, 2.0 * (hi - lo) / fs));
+    po.baseline = po.baseline_slope_per_s = 0.0;
   }
-  PeakOptions po;
-  po.baseline = 0.0;
   po.hysteresis = std::max(3.0 * p_sigma, 1e-9 * amp0);
   std::vector<Peak> peaks = find_half_cycle_peaks(t_win0, p_sig, po);
   // Peaks near the noise are biased upwards (THEORY.md section 7): keep those well above it.
@@ -336,7 +345,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   } else if (!ld && sigma > 0.0) {
     std::size_t last = k0;
     for (std::size_t i = k0; i < n; ++i) {
-      if (std::abs(d[i]) > 3.0 * sigma) last = i;
+      if (std::abs(dev(i)) > 3.0 * sigma) last = i;
     }
     // Without oscillation the slow exponential's tail still informs; cut only a long flat tail.
     k_end = std::min(n, last + 3 * (last - k0) + kMinSamples);
@@ -536,7 +545,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     for (const Peak& p : peaks) {
       if (p.time_s > tw.back()) break;
       peak_t.push_back(p.time_s);
-      peak_x.push_back(p.value + line.a + line.b * (p.time_s - t_all[0]));
+      peak_x.push_back(p.value + line.a + line.b * (p.time_s - t_all[0]));  // on the line
     }
     e.series = {{"cycle_amplitude", ld->cycle_amplitude},
                 {"cycle_delta", ld->cycle_delta},

@@ -27,12 +27,12 @@ std::vector<Peak> find_half_cycle_peaks(std::span<const double> time_s, std::spa
   std::vector<Peak> peaks;
   const std::size_t n = std::min(time_s.size(), x.size());
   if (n < 3) return peaks;
-  // y views x shifted by the baseline (no copy of a long record).
+  // y views x less the baseline line (no copy of a long record).
   struct Shifted {
-    std::span<const double> x;
-    double base;
-    double operator[](std::size_t i) const { return x[i] - base; }
-  } const y{x, options.baseline};
+    std::span<const double> t, x;
+    double base, slope;
+    double operator[](std::size_t i) const { return x[i] - base - slope * (t[i] - t[0]); }
+  } const y{time_s, x, options.baseline, options.baseline_slope_per_s};
   const double h = std::abs(options.hysteresis);
 
   int sign = 0;          // lobe we are in: +1, -1, or 0 before the first crossing of +-h

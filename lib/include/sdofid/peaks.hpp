@@ -14,11 +14,14 @@ struct Peak {
 };
 
 struct PeakOptions {
-  /// Equilibrium line the peaks are measured from (THEORY.md section 3: remove the offset first).
+  /// Equilibrium line the peaks are measured from (THEORY.md section 3: remove the offset first):
+  /// baseline + baseline_slope_per_s (t - t_0), t_0 the first sample's time.
   double baseline = 0.0;
   /// Hysteresis of the zero-crossing detector that splits the record into half-cycles, in the
   /// signal's units; a few noise standard deviations keeps noise from making spurious cycles.
   double hysteresis = 0.0;
+  /// Slope of the equilibrium line (a drifting sensor), signal units per second.
+  double baseline_slope_per_s = 0.0;
 };
 
 /// One extremum per half-cycle: the record is split at crossings of the baseline
