@@ -219,7 +219,11 @@ const char* parse_simple_decimal(const char* p, const char* end, char mark, doub
   auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
   auto run = [&](bool fraction) {
     const char* first = p;
-    for (; p < end && is_digit(*p); ++p) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
+    for (; p < end; ++p) {
+      const unsigned d = static_cast<unsigned char>(*p) - unsigned{'0'};
+      if (d > 9) break;
+      m = 10 * m + d;
+    }
     const auto count = static_cast<int>(p - first);
     digits += count;
     if (fraction) scale += count;
