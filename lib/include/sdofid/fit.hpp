@@ -65,7 +65,12 @@ struct DecayFitResult {
 /// with EC, ES the regime-independent basis of free_basis (so zeta >= 1 is fitted too), the
 /// parameters ln w_n and ln zeta of each mode (positive by construction) and the linear
 /// amplitudes as nuisance parameters, started by a linear least-squares solve for the amplitudes.
-/// Standard errors come from ceres::Covariance scaled by the residual variance RSS / (N - p).
+/// Standard errors come from ceres::Covariance scaled by the residual variance RSS / (N - p),
+/// computed on the problem compressed to its P x P normal equations (the same (J^T J)^+).
+/// Records of more than 2^13 samples: Ceres fits an evenly strided subset (at least 4 samples
+/// a period), then Gauss-Newton passes over every sample (streamed, no Jacobian stored) polish
+/// the estimate until the remaining step is below 0.01 standard error. On uniformly spaced
+/// times (within 1 % of a sample interval) the basis is evaluated by complex recurrence.
 [[nodiscard]] Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s,
                                                       std::span<const double> x,
                                                       const DecayFitOptions& options);
