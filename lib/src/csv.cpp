@@ -245,7 +245,7 @@ const char* parse_simple_decimal(const char* p, const char* end, char mark, doub
     p = q;
   }
   if (scale > 22 || scale < -22) return nullptr;
-  const auto mv = static_cast<double>(m);
+  const auto mv = static_cast<double>(static_cast<std::int64_t>(m));  // m < 2^53: exact
   const double v = scale >= 0 ? mv / kPow10[scale] : mv * kPow10[-scale];
   out = negative ? -v : v;
   return p;

@@ -442,7 +442,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
         break;
       }
     }
-      if (cand == nullptr || cand->magnitude < 12.0 * rfloor) break;
+    if (cand == nullptr || cand->magnitude < 12.0 * rfloor) break;
     DecayFitOptions fo2 = fo;
     fo2.initial = {fit->mode.natural_frequency_hz, fit->mode.damping_ratio};
     fo2.extra_modes.clear();
