@@ -12,10 +12,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <random>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -273,11 +273,23 @@ TEST(CsvDialect, FileWithBomCrLfCommentsAndNoFinalNewline) {
 TEST(CsvNumbers, EveryCellEqualsFromChars) {
   std::mt19937_64 rng(20261215);
   std::uniform_real_distribution<double> mag(-12.0, 12.0);
-  const char* formats[] = {"%.0f", "%.3f", "%.6f", "%.7f", "%.12f", "%.17g", "%.15g", "%g",
-                           "%.3e", "%.16e", "%.9E", "%a"};
-  std::vector<std::string> cells = {"0",     "-0",      "0.0",    "1.",      ".5",  "-.25",
-                                    "1e22",  "1e23",    "1e-22",  "1e-23",   "4.9e-324", "123456789012345",
-                                    "9007199254740993", "1234567890123456789012", "0.000000000000000000000001"};
+  const char* formats[] = {"%.0f",  "%.3f", "%.6f", "%.7f",  "%.12f", "%.17g",
+                           "%.15g", "%g",   "%.3e", "%.16e", "%.9E",  "%a"};
+  std::vector<std::string> cells = {"0",
+                                    "-0",
+                                    "0.0",
+                                    "1.",
+                                    ".5",
+                                    "-.25",
+                                    "1e22",
+                                    "1e23",
+                                    "1e-22",
+                                    "1e-23",
+                                    "4.9e-324",
+                                    "123456789012345",
+                                    "9007199254740993",
+                                    "1234567890123456789012",
+                                    "0.000000000000000000000001"};
   for (int i = 0; i < 4000; ++i) {
     const double v = std::pow(10.0, mag(rng)) * (i % 2 ? -1.0 : 1.0);
     char buf[64];

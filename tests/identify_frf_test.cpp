@@ -200,7 +200,8 @@ TEST(IdentifyFrf, LowSnrManyLinesIsIdentifiedNearTheBound) {
   sim.lines = 161;
   double peak = 0.0;
   for (std::size_t j = 0; j < sim.lines; ++j) {
-    const double f = sim.min_frequency_hz + j * (sim.max_frequency_hz - sim.min_frequency_hz) / 160.0;
+    const double f =
+        sim.min_frequency_hz + j * (sim.max_frequency_hz - sim.min_frequency_hz) / 160.0;
     peak = std::max(peak, std::abs(frf_shape(sim.model, f / 10.0, 0.05)));
   }
   sim.noise_std = peak / std::pow(10.0, 10.0 / 20.0);

@@ -67,7 +67,8 @@ struct BasisBlock {
 // b = free_basis(tau(lo + k), wn, zeta) for k < count. On a uniform grid of an under-damped
 // mode, e^{(-alpha + i w_d) tau} advances by one complex product a sample, re-anchored on the
 // exact functions at the start of every block (the recurrence loses ~count ulp).
-void basis_block(const Grid& g, std::size_t lo, Eigen::Index count, double wn, double zeta, BasisBlock& b) {
+void basis_block(const Grid& g, std::size_t lo, Eigen::Index count, double wn, double zeta,
+                 BasisBlock& b) {
   const double q = wn * wn * (1.0 - zeta * zeta);
   for (Eigen::Index k = 0; k < count; ++k) b.t[k] = g.tau(lo + static_cast<std::size_t>(k));
   const double t_first = b.t[0];
@@ -113,8 +114,8 @@ void basis_block(const Grid& g, std::size_t lo, Eigen::Index count, double wn, d
 // Calls block_fn(first, count, model, rows) for consecutive blocks covering [lo, hi): the model
 // at p on the block and (when want_rows) its gradient with respect to p, one column a parameter.
 template <typename BlockFn>
-void for_each_block(const Grid& g, std::size_t lo, std::size_t hi, const double* p, const Layout& layout,
-                    bool want_rows, BlockFn&& block_fn) {
+void for_each_block(const Grid& g, std::size_t lo, std::size_t hi, const double* p,
+                    const Layout& layout, bool want_rows, BlockFn&& block_fn) {
   const auto modes = static_cast<std::size_t>(layout.modes);
   std::vector<double> wn(modes), zeta(modes);
   for (std::size_t m = 0; m < modes; ++m) {
@@ -138,8 +139,10 @@ void for_each_block(const Grid& g, std::size_t lo, std::size_t hi, const double*
       model += a * ec + c * es;
       if (want_rows) {
         const auto j = static_cast<Eigen::Index>(kPerMode * m);
-        const Eigen::Map<const BlockVector> dcw(b.dec_dwn.data(), count), dsw(b.des_dwn.data(), count);
-        const Eigen::Map<const BlockVector> dcz(b.dec_dzeta.data(), count), dsz(b.des_dzeta.data(), count);
+        const Eigen::Map<const BlockVector> dcw(b.dec_dwn.data(), count),
+            dsw(b.des_dwn.data(), count);
+        const Eigen::Map<const BlockVector> dcz(b.dec_dzeta.data(), count),
+            dsz(b.des_dzeta.data(), count);
         rows.col(j) = wn[m] * (a * dcw + c * dsw);
         rows.col(j + 1) = zeta[m] * (a * dcz + c * dsz);
         rows.col(j + 2) = ec;
@@ -149,7 +152,8 @@ void for_each_block(const Grid& g, std::size_t lo, std::size_t hi, const double*
     if (layout.drift || want_rows) {
       const Eigen::Map<const BlockVector> t(basis->t.data(), count);
       if (modes == 0) {
-        for (Eigen::Index k = 0; k < count; ++k) basis->t[k] = g.tau(b0 + static_cast<std::size_t>(k));
+        for (Eigen::Index k = 0; k < count; ++k)
+          basis->t[k] = g.tau(b0 + static_cast<std::size_t>(k));
       }
       if (layout.drift) model += p[off + 1] * t;
       if (want_rows) {
@@ -190,13 +194,14 @@ NormalEquations accumulate(const Grid& g, std::span<const double> x, const Layou
     Eigen::VectorXd jtr = Eigen::VectorXd::Zero(np);
     BlockVector res(kBlock);
     double rss = 0.0;
-    for_each_block(g, lo, hi, p.data(), layout, true,
-                   [&](std::size_t b0, Eigen::Index count, const BlockVector& model, const BlockMatrix& rows) {
-                     res = model - Eigen::Map<const Eigen::VectorXd>(x.data() + b0, count);
-                     rss += res.squaredNorm();
-                     add_gram(rows, jtj);
-                     for (Eigen::Index j = 0; j < rows.cols(); ++j) jtr[j] += rows.col(j).dot(res);
-                   });
+    for_each_block(
+        g, lo, hi, p.data(), layout, true,
+        [&](std::size_t b0, Eigen::Index count, const BlockVector& model, const BlockMatrix& rows) {
+          res = model - Eigen::Map<const Eigen::VectorXd>(x.data() + b0, count);
+          rss += res.squaredNorm();
+          add_gram(rows, jtj);
+          for (Eigen::Index j = 0; j < rows.cols(); ++j) jtr[j] += rows.col(j).dot(res);
+        });
     out.jtj.assign(npu * npu, 0.0);
     out.jtr.assign(npu, 0.0);
     for (std::size_t a = 0; a < npu; ++a) {
@@ -255,7 +260,8 @@ class CompressedCost final : public ceres::CostFunction {
 
 class DecayCost final : public ceres::CostFunction {
  public:
-  DecayCost(Grid grid, std::span<const double> x, Layout layout) : grid_(grid), x_(x), layout_(layout) {
+  DecayCost(Grid grid, std::span<const double> x, Layout layout)
+      : grid_(grid), x_(x), layout_(layout) {
     set_num_residuals(static_cast<int>(x.size()));
     mutable_parameter_block_sizes()->push_back(layout.size());
   }
@@ -265,16 +271,17 @@ class DecayCost final : public ceres::CostFunction {
     const auto np = static_cast<std::size_t>(layout_.size());
     double* jac = (jacobians != nullptr) ? jacobians[0] : nullptr;
     bool finite = true;
-    for_each_block(grid_, 0, x_.size(), parameters[0], layout_, jac != nullptr,
-                   [&](std::size_t b0, Eigen::Index count, const BlockVector& model, const BlockMatrix& rows) {
-                     Eigen::Map<Eigen::VectorXd> r(residuals + b0, count);
-                     r = model - Eigen::Map<const Eigen::VectorXd>(x_.data() + b0, count);
-                     finite &= r.allFinite();
-                     if (jac != nullptr) {
-                       using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-                       Eigen::Map<RowMajor>(jac + b0 * np, count, static_cast<Eigen::Index>(np)) = rows;
-                     }
-                   });
+    for_each_block(
+        grid_, 0, x_.size(), parameters[0], layout_, jac != nullptr,
+        [&](std::size_t b0, Eigen::Index count, const BlockVector& model, const BlockMatrix& rows) {
+          Eigen::Map<Eigen::VectorXd> r(residuals + b0, count);
+          r = model - Eigen::Map<const Eigen::VectorXd>(x_.data() + b0, count);
+          finite &= r.allFinite();
+          if (jac != nullptr) {
+            using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+            Eigen::Map<RowMajor>(jac + b0 * np, count, static_cast<Eigen::Index>(np)) = rows;
+          }
+        });
     // A step to a non-finite model is refused, so that the solver shortens it.
     return finite;
   }
@@ -287,26 +294,28 @@ class DecayCost final : public ceres::CostFunction {
 
 // Linear least squares for the amplitudes and offset (and drift) with the modes' (w_n, zeta)
 // held fixed; writes them into p and returns the residual sum of squares.
-double solve_linear(const Grid& g, std::span<const double> x, const Layout& layout, std::vector<double>& p) {
+double solve_linear(const Grid& g, std::span<const double> x, const Layout& layout,
+                    std::vector<double>& p) {
   const int nl = 2 * layout.modes + 1 + (layout.drift ? 1 : 0);
   Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(nl, nl);
   Eigen::VectorXd atb = Eigen::VectorXd::Zero(nl);
   double btb = 0.0;
   BlockMatrix a(kBlock, nl);
   // The linear columns are the model's gradient with respect to (a_m, b_m, c0, c1).
-  for_each_block(g, 0, x.size(), p.data(), layout, true,
-                 [&](std::size_t b0, Eigen::Index count, const BlockVector&, const BlockMatrix& rows) {
-                   a.resize(count, nl);
-                   for (int m = 0; m < layout.modes; ++m) {
-                     a.col(2 * m) = rows.col(kPerMode * m + 2);
-                     a.col(2 * m + 1) = rows.col(kPerMode * m + 3);
-                   }
-                   a.rightCols(nl - 2 * layout.modes) = rows.rightCols(nl - 2 * layout.modes);
-                   const Eigen::Map<const Eigen::VectorXd> xb(x.data() + b0, count);
-                   add_gram(a, ata);
-                   for (Eigen::Index j = 0; j < nl; ++j) atb[j] += a.col(j).dot(xb);
-                   btb += xb.squaredNorm();
-                 });
+  for_each_block(
+      g, 0, x.size(), p.data(), layout, true,
+      [&](std::size_t b0, Eigen::Index count, const BlockVector&, const BlockMatrix& rows) {
+        a.resize(count, nl);
+        for (int m = 0; m < layout.modes; ++m) {
+          a.col(2 * m) = rows.col(kPerMode * m + 2);
+          a.col(2 * m + 1) = rows.col(kPerMode * m + 3);
+        }
+        a.rightCols(nl - 2 * layout.modes) = rows.rightCols(nl - 2 * layout.modes);
+        const Eigen::Map<const Eigen::VectorXd> xb(x.data() + b0, count);
+        add_gram(a, ata);
+        for (Eigen::Index j = 0; j < nl; ++j) atb[j] += a.col(j).dot(xb);
+        btb += xb.squaredNorm();
+      });
   ata = ata.selfadjointView<Eigen::Lower>();
   // Equilibrate the columns before solving: ES has units of time, EC none.
   Eigen::VectorXd s = ata.diagonal().cwiseSqrt();
@@ -543,15 +552,17 @@ std::vector<double> evaluate_free_decay(const DecayFitResult& fit, std::span<con
       p[kPerMode * m + 3] = f.initial_velocity + f.damping_ratio * wn * f.initial_displacement;
     };
     put(0, fit.mode);
-    for (std::size_t k = 0; k < fit.extra_modes.size(); ++k) put(static_cast<int>(k + 1), fit.extra_modes[k]);
+    for (std::size_t k = 0; k < fit.extra_modes.size(); ++k)
+      put(static_cast<int>(k + 1), fit.extra_modes[k]);
     p[static_cast<std::size_t>(layout.offset_index())] = fit.offset;
     if (layout.drift) p[static_cast<std::size_t>(layout.offset_index() + 1)] = fit.drift_per_s;
     const bool finite = std::all_of(p.begin(), p.end(), [](double v) { return std::isfinite(v); });
     if (finite) {
-      for_each_block(grid, 0, y.size(), p.data(), layout, false,
-                     [&](std::size_t b0, Eigen::Index count, const BlockVector& model, const BlockMatrix&) {
-                       Eigen::Map<Eigen::VectorXd>(y.data() + b0, count) = model;
-                     });
+      for_each_block(
+          grid, 0, y.size(), p.data(), layout, false,
+          [&](std::size_t b0, Eigen::Index count, const BlockVector& model, const BlockMatrix&) {
+            Eigen::Map<Eigen::VectorXd>(y.data() + b0, count) = model;
+          });
       return y;
     }
   }

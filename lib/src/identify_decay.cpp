@@ -211,7 +211,8 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   constexpr std::size_t kSpectrumSamples = 1u << 16;
   const std::size_t seg0 = n - k80 >= std::min<std::size_t>(n, kSpectrumSamples) ? k80 : n - std::min<std::size_t>(n, kSpectrumSamples);
   const std::size_t seg_n = std::min(n - seg0, kSpectrumSamples);
-  const Spectrum spec = amplitude_spectrum(detrended(seg0, seg0 + seg_n), fs, decay_spectrum_options());
+  const Spectrum spec =
+      amplitude_spectrum(detrended(seg0, seg0 + seg_n), fs, decay_spectrum_options());
   const double seg_duration = t_all[seg0 + seg_n - 1] - t_all[seg0];
   const double f_search_lo = opt.band ? opt.band->low_hz : 1.5 / seg_duration;
   const double f_search_hi = opt.band ? std::min(opt.band->high_hz, fs / 2) : fs / 2;
@@ -298,8 +299,8 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   //    far again, so that a long record whose decay ends early costs no more than its decay.
   std::size_t k_search = n;
   if (sigma > 0.0) {
-    const std::size_t block = std::max<std::size_t>(
-        16, std::isfinite(f_dom) ? static_cast<std::size_t>(fs / f_dom) : 16);
+    const std::size_t block =
+        std::max<std::size_t>(16, std::isfinite(f_dom) ? static_cast<std::size_t>(fs / f_dom) : 16);
     std::size_t last = k0;
     for (std::size_t b = k0; b < n; b += block) {
       const std::size_t e = std::min(n, b + block);

@@ -437,8 +437,8 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
       return make_error(ErrorCode::kNotIdentifiable,
                         "no resonance" + std::string(options.band ? " in the band" : "") +
                             ": the best-fitting resonance explains only " + num(100.0 * r2, 3) +
-                            " % of the FRF's variation there (F = " + num(f_ratio, 3) +
-                            ", needs " + num(kMinResonanceF, 2) + "): noise without a resonance?",
+                            " % of the FRF's variation there (F = " + num(f_ratio, 3) + ", needs " +
+                            num(kMinResonanceF, 2) + "): noise without a resonance?",
                         src);
     }
   }

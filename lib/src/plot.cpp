@@ -558,8 +558,11 @@ std::vector<Panel> free_decay_panels(const Identification& id, const PlotExtras&
       ps.marker = 5;
       // Thousands of peaks would be a solid band of markers (and a large file): every k-th.
       const std::size_t k = (pt->size() + 599) / 600;
-      Curve pc{{}, {}, ps, k > 1 ? "half-cycle peaks (every " + std::to_string(k) + "th)"
-                                 : std::string("half-cycle peaks (log decrement)")};
+      Curve pc{{},
+               {},
+               ps,
+               k > 1 ? "half-cycle peaks (every " + std::to_string(k) + "th)"
+                     : std::string("half-cycle peaks (log decrement)")};
       for (std::size_t i = 0; i < pt->size(); i += k) {
         pc.x.push_back((*pt)[i]);
         pc.y.push_back((*px)[i]);

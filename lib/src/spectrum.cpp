@@ -141,9 +141,12 @@ std::vector<SpectralPeak> spectral_peaks(const Spectrum& s, double low_hz, doubl
     off = std::clamp(off, -0.5, 0.5);
     peaks.push_back({f + off * df, std::exp(b - 0.25 * (a - c) * off), k});
   }
-  const auto stronger = [](const SpectralPeak& p, const SpectralPeak& q) { return p.magnitude > q.magnitude; };
+  const auto stronger = [](const SpectralPeak& p, const SpectralPeak& q) {
+    return p.magnitude > q.magnitude;
+  };
   if (peaks.size() > max_peaks) {
-    std::partial_sort(peaks.begin(), peaks.begin() + static_cast<std::ptrdiff_t>(max_peaks), peaks.end(), stronger);
+    std::partial_sort(peaks.begin(), peaks.begin() + static_cast<std::ptrdiff_t>(max_peaks),
+                      peaks.end(), stronger);
     peaks.resize(max_peaks);
   } else {
     std::sort(peaks.begin(), peaks.end(), stronger);
