@@ -37,7 +37,6 @@ struct Grid {
   [[nodiscard]] double tau(std::size_t i) const {
     return dt > 0.0 ? static_cast<double>(i) * dt : time_s[i] - time_s[0];
   }
-  [[nodiscard]] std::size_t size() const { return time_s.size(); }
 };
 
 Grid make_grid(std::span<const double> time_s) {
@@ -150,11 +149,7 @@ void for_each_block(const Grid& g, std::size_t lo, std::size_t hi, const double*
       }
     }
     if (layout.drift || want_rows) {
-      const Eigen::Map<const BlockVector> t(basis->t.data(), count);
-      if (modes == 0) {
-        for (Eigen::Index k = 0; k < count; ++k)
-          basis->t[k] = g.tau(b0 + static_cast<std::size_t>(k));
-      }
+      const Eigen::Map<const BlockVector> t(basis->t.data(), count);  // filled by basis_block
       if (layout.drift) model += p[off + 1] * t;
       if (want_rows) {
         rows.col(off).setOnes();
@@ -184,51 +179,30 @@ struct NormalEquations {
 NormalEquations accumulate(const Grid& g, std::span<const double> x, const Layout& layout,
                            const std::vector<double>& p) {
   const int np = layout.size();
-  const auto npu = static_cast<std::size_t>(np);
-  struct Part {
-    std::vector<double> jtj, jtr;
-    double rss = 0.0;
-  };
-  auto part = [&](std::size_t lo, std::size_t hi, Part& out) {
-    Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(np, np);
-    Eigen::VectorXd jtr = Eigen::VectorXd::Zero(np);
+  // Each half of the record accumulates into its own lower triangle; summed and mirrored below.
+  auto part = [&](std::size_t lo, std::size_t hi, NormalEquations& out) {
+    out.jtj = Eigen::MatrixXd::Zero(np, np);
+    out.jtr = Eigen::VectorXd::Zero(np);
     BlockVector res(kBlock);
-    double rss = 0.0;
     for_each_block(
         g, lo, hi, p.data(), layout, true,
         [&](std::size_t b0, Eigen::Index count, const BlockVector& model, const BlockMatrix& rows) {
           res = model - Eigen::Map<const Eigen::VectorXd>(x.data() + b0, count);
-          rss += res.squaredNorm();
-          add_gram(rows, jtj);
-          for (Eigen::Index j = 0; j < rows.cols(); ++j) jtr[j] += rows.col(j).dot(res);
+          out.rss += res.squaredNorm();
+          add_gram(rows, out.jtj);
+          for (Eigen::Index j = 0; j < rows.cols(); ++j) out.jtr[j] += rows.col(j).dot(res);
         });
-    out.jtj.assign(npu * npu, 0.0);
-    out.jtr.assign(npu, 0.0);
-    for (std::size_t a = 0; a < npu; ++a) {
-      out.jtr[a] = jtr[static_cast<Eigen::Index>(a)];
-      for (std::size_t b = 0; b <= a; ++b) {
-        out.jtj[a * npu + b] = jtj(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
-      }
-    }
-    out.rss = rss;
   };
-  Part a, b;
+  NormalEquations ne, b;
   const std::size_t mid = x.size() / 2;
   std::thread worker([&] { part(mid, x.size(), b); });
-  part(0, mid, a);
+  part(0, mid, ne);
   worker.join();
-  NormalEquations ne;
-  ne.jtj.resize(np, np);
-  ne.jtr.resize(np);
-  for (std::size_t i = 0; i < npu; ++i) {
-    ne.jtr[static_cast<Eigen::Index>(i)] = a.jtr[i] + b.jtr[i];
-    for (std::size_t j = 0; j <= i; ++j) {
-      const double v = a.jtj[i * npu + j] + b.jtj[i * npu + j];
-      ne.jtj(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v;
-      ne.jtj(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = v;
-    }
-  }
-  ne.rss = a.rss + b.rss;
+  ne.jtj += b.jtj;
+  ne.jtr += b.jtr;
+  const Eigen::MatrixXd full = ne.jtj.selfadjointView<Eigen::Lower>();
+  ne.jtj = full;
+  ne.rss += b.rss;
   return ne;
 }
 
