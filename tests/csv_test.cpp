@@ -328,6 +328,71 @@ TEST(CsvNumbers, EveryCellEqualsFromChars) {
   }
 }
 
+// The eight-bytes-at-a-time path for short cells: every count of integer and fraction digits
+// from 0 to 9 on either side of the mark (it takes up to 7, the general path the rest), either
+// sign, in two columns with either decimal mark; bit for bit what std::from_chars reads.
+TEST(CsvNumbers, ShortCellsOfEveryLengthEqualFromChars) {
+  std::mt19937_64 rng(1215);
+  std::uniform_int_distribution<int> digit(0, 9);
+  std::vector<std::string> cells;
+  for (int rep = 0; rep < 6; ++rep) {
+    for (int whole = 0; whole <= 9; ++whole) {
+      for (int frac = -1; frac <= 9; ++frac) {  // -1: no mark at all
+        if (whole == 0 && frac <= 0) continue;
+        std::string c = rng() % 2 ? "-" : "";
+        for (int k = 0; k < whole; ++k) c += static_cast<char>('0' + digit(rng));
+        if (frac >= 0) c += '.';
+        for (int k = 0; k < frac; ++k) c += static_cast<char>('0' + digit(rng));
+        cells.push_back(c);
+      }
+    }
+  }
+  for (const bool comma : {false, true}) {
+    std::string text = comma ? "a;b\n" : "a,b\n";
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      std::string a = cells[i], b = cells[cells.size() - 1 - i];
+      if (comma) {
+        std::replace(a.begin(), a.end(), '.', ',');
+        std::replace(b.begin(), b.end(), '.', ',');
+      }
+      text += a + (comma ? ";" : ",") + b + "\n";
+    }
+    CsvOptions o;
+    if (comma) {
+      o.delimiter = ';';
+      o.decimal_comma = true;
+    }
+    const Table t = parse_ok(text, o);
+    ASSERT_EQ(t.columns.size(), 2u);
+    ASSERT_EQ(t.columns[0].size(), cells.size());
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      for (std::size_t col = 0; col < 2; ++col) {
+        const std::string& s = col == 0 ? cells[i] : cells[cells.size() - 1 - i];
+        double want = 0.0;
+        std::from_chars(s.data(), s.data() + s.size(), want);
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(t.columns[col][i]), std::bit_cast<std::uint64_t>(want))
+            << s << (comma ? " (decimal comma)" : "");
+      }
+    }
+  }
+}
+
+// Cells that look like short numbers but are not, where the fast path would otherwise take
+// them: refused with the line and column, as the general path does.
+TEST(CsvNumbers, ShortPathRefusesWhatIsNotANumber) {
+  const char* bad[] = {"1.2.3", "12-3", "--1", "-", ".", "1..2", "1e", "0x10", "1,5"};
+  for (const char* b : bad) {
+    std::string text = "a,b\n";
+    for (int i = 0; i < 8; ++i) text += "0.125,-1.5\n";
+    text += std::string("0.25,") + b + "\n";
+    for (int i = 0; i < 8; ++i) text += "0.125,-1.5\n";
+    const auto t = parse_csv(text, "bad.csv");
+    ASSERT_FALSE(t.has_value()) << b;
+    EXPECT_EQ(t.error().line, 10u) << b;
+    EXPECT_EQ(t.error().column, std::string_view(b) == "1,5" ? 0u : 2u) << b;
+  }
+}
+
 TEST(CsvTimeUnits, TimeHeaders) {
   const std::pair<const char*, double> cases[] = {
       {"t", 1.0},

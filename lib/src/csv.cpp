@@ -1,14 +1,16 @@
 // CSV loader: dialect detection, a streamed single-pass parser and the
 // interpretation of a table as a time record.
 //
-// Speed: rows are parsed in place with std::from_chars straight from the read
-// buffer (no line splitting, no std::string per cell); anything the fast path
-// does not accept falls back to a careful per-line parser that also produces
-// the error messages. Memory: the columns, reserved from the bytes-per-row seen
+// Speed: rows are parsed in place straight from the read buffer (no line
+// splitting, no std::string per cell): short cells eight bytes at a time, other
+// plain decimals by Clinger's fast path, the rest by std::from_chars; anything
+// the fast path does not accept falls back to a careful per-line parser that
+// also produces the error messages. Memory: the columns, reserved from the bytes-per-row seen
 // so far, plus one 1 MiB read buffer.
 #include "sdofid/csv.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -251,6 +253,65 @@ const char* parse_simple_decimal(const char* p, const char* end, char mark, doub
   return p;
 }
 
+// How many of the 8 bytes of `word` (in memory order) are leading ASCII digits, and their
+// value. SWAR: a byte is a digit when b - '0' <= 9; a borrow or carry only ever moves to a
+// later byte, so the bytes up to the first non-digit are tested exactly.
+struct DigitRun {
+  int count;
+  std::uint64_t value;
+};
+inline DigitRun digit_run(std::uint64_t word) {
+  const std::uint64_t t = word - 0x3030303030303030u;
+  const std::uint64_t non_digit = ((t + 0x7676767676767676u) | t) & 0x8080808080808080u;
+  const int count = std::countr_zero(non_digit) / 8;  // 64 / 8 when all are digits
+  // The digits shifted to the end of the word behind zeros ("00000123"; what follows them
+  // is shifted out; two shifts because 8 - count may be 8), then the classic pairwise
+  // combination: 8 digits to a number in three multiplications.
+  const int half = 4 * (8 - count);
+  std::uint64_t v = (t << half) << half;
+  v = v * 10 + (v >> 8);
+  v = (((v & 0x000000FF000000FFu) * 0x000F424000000064u) +
+       (((v >> 16) & 0x000000FF000000FFu) * 0x0000271000000001u)) >> 32;
+  return {count, v};
+}
+
+inline std::uint64_t load8(const char* p) {
+  std::uint64_t w;
+  std::memcpy(&w, p, sizeof w);
+  if constexpr (std::endian::native == std::endian::big) w = std::byteswap(w);
+  return w;
+}
+
+// parse_simple_decimal for the common short cell, [-]digits[mark digits] with at most 7
+// digits on either side of the mark and no exponent, eight bytes at a time (no branch per
+// digit, and none on the sign). Reads at most 18 bytes from p: the caller guarantees that
+// many. Returns the end of the number, or nullptr for anything else (parse_simple_decimal
+// takes that); where both take a cell they give the same value.
+inline const char* parse_short_decimal(const char* p, char mark, double& out) {
+  static constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8};
+  static constexpr std::uint64_t kIntPow10[] = {1,      10,      100,      1000,     10000,
+                                                100000, 1000000, 10000000, 100000000};
+  const bool negative = *p == '-';
+  p += negative;
+  const DigitRun whole = digit_run(load8(p));
+  if (whole.count == 8) return nullptr;  // perhaps longer: the general path
+  p += whole.count;
+  DigitRun frac{0, 0};
+  if (*p == mark) {
+    frac = digit_run(load8(p + 1));
+    if (frac.count == 8) return nullptr;
+    p += 1 + frac.count;
+  }
+  if (whole.count + frac.count == 0 || *p == 'e' || *p == 'E') return nullptr;
+  // At most 14 digits: m < 2^53, exact, and m / 10^k is Clinger's fast path.
+  const std::uint64_t m = whole.value * kIntPow10[frac.count] + frac.value;
+  const double v = static_cast<double>(static_cast<std::int64_t>(m)) / kPow10[frac.count];
+  // The sign by its bit: noise flips it at random, and a mispredicted branch costs more
+  // than the rest of the number.
+  out = std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) | std::uint64_t{negative} << 63);
+  return p;
+}
+
 enum class Cell { kOk, kEmpty, kNotNumber, kNonFinite, kOutOfRange };
 
 // One cell to a double: std::from_chars over the whole (trimmed) text, an
@@ -424,9 +485,7 @@ class Parser {
     while (p < end) {
       if (state_ == State::kData) {
         if (rows_ == row_capacity_) grow(bytes_done_ + static_cast<std::size_t>(p - begin));
-        const char* q = p;
-        if (fast_row(q, end)) {
-          record_row(++line_);
+        if (const char* q = fast_rows(p, end); q != p) {
           p = q;
           continue;
         }
@@ -537,7 +596,12 @@ class Parser {
         if (p < end && *p == '-') break;
       }
       double v;
-      if constexpr (kDecimalComma) {  // the cell with '.' for ',' into a small buffer
+      // Far enough from the end of the input for the 8-byte loads: the short-number path.
+      if (const char* q = end - p >= 32 ? parse_short_decimal(p, kDecimalComma ? ',' : '.', v)
+                                        : nullptr;
+          q != nullptr) {
+        p = q;
+      } else if constexpr (kDecimalComma) {  // the cell with '.' for ',' into a small buffer
         char buffer[64];
         std::size_t n = 0;
         const char* q = p;
@@ -585,13 +649,21 @@ class Parser {
     return false;
   }
 
-  bool fast_row(const char*& pos, const char* end) {
-    if (table_.delimiter == ' ') {
-      return table_.decimal_comma ? fast_row<true, true>(pos, end)
-                                  : fast_row<true, false>(pos, end);
+  // As many rows from p as fast_row takes and the columns have room for; returns the end
+  // of the last one (p when the first is not for the fast path).
+  template <bool kBlankSeparated, bool kDecimalComma>
+  const char* fast_rows(const char* p, const char* end) {
+    while (p < end && rows_ < row_capacity_ && fast_row<kBlankSeparated, kDecimalComma>(p, end)) {
+      record_row(++line_);
     }
-    return table_.decimal_comma ? fast_row<false, true>(pos, end)
-                                : fast_row<false, false>(pos, end);
+    return p;
+  }
+
+  const char* fast_rows(const char* p, const char* end) {
+    if (table_.delimiter == ' ') {
+      return table_.decimal_comma ? fast_rows<true, true>(p, end) : fast_rows<true, false>(p, end);
+    }
+    return table_.decimal_comma ? fast_rows<false, true>(p, end) : fast_rows<false, false>(p, end);
   }
 
   // Any line, with the checks and messages; line_ is its number, `rest` the
