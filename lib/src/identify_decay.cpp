@@ -64,6 +64,7 @@ double noise_from_spectrum(const Spectrum& s) {
 SpectrumOptions decay_spectrum_options() {
   SpectrumOptions o;
   o.window = SpectrumOptions::Window::kTrailingHann;
+  o.zero_pad_factor = 2;  // with the log-parabola interpolation, peaks to a small part of a bin
   return o;
 }
 
@@ -376,22 +377,31 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     // frequency for a long record, so the start must be within a fraction of that.
     const double span = tw.back() - tw.front();
     const double df = 0.2 / span;
-    // A subset of 2^14 samples, as sparse as that takes: the search spans +-1/T, far less
+    // A subset of 2^12 samples, as sparse as that takes: the search spans +-1/T, far less
     // than the spacing fs / stride of the aliases an undersampled subset has.
-    const Strided sub = strided(tw, xw, fs, 0.0, 1u << 14);
+    const Strided sub = strided(tw, xw, fs, 0.0, 1u << 12);
     ModeGuess best = start;
     double best_rss = std::numeric_limits<double>::infinity();
-    for (int i = -5; i <= 5; ++i) {
-      for (double zf : {0.3, 1.0, 3.0}) {
-        const ModeGuess g{start.natural_frequency_hz + i * df, std::min(start.damping_ratio * zf, 0.95)};
-        if (!(g.natural_frequency_hz > 0)) continue;
-        const double rss = profile_rss(sub.t, sub.x, g.natural_frequency_hz, g.damping_ratio, drift);
-        if (rss < best_rss) {
-          best_rss = rss;
-          best = g;
-        }
-      }
+    const auto try_guess = [&](const ModeGuess& g) {
+      if (!(g.natural_frequency_hz > 0)) return false;
+      const double rss = profile_rss(sub.t, sub.x, g.natural_frequency_hz, g.damping_ratio, drift);
+      if (!(rss < best_rss)) return false;
+      best_rss = rss;
+      best = g;
+      return true;
+    };
+    // Frequency first (the cost is far steeper in f than in zeta), then zeta at the best
+    // frequency, then frequency again only if zeta moved.
+    const auto scan_frequency = [&](double zeta) {
+      const double f0 = best.natural_frequency_hz;
+      for (int i = -5; i <= 5; ++i) try_guess({f0 + i * df, zeta});
+    };
+    scan_frequency(start.damping_ratio);
+    bool moved = false;
+    for (double zf : {0.3, 3.0}) {
+      moved |= try_guess({best.natural_frequency_hz, std::min(start.damping_ratio * zf, 0.95)});
     }
+    if (moved) scan_frequency(best.damping_ratio);
     start = best;
   } else {
     start = grid_start(tw, xw, fs, drift);
@@ -426,9 +436,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     const std::size_t rn = std::min(xw.size(), kSpectrumSamples);
     std::vector<double> res = evaluate_free_decay(*fit, tw.subspan(0, rn));
     for (std::size_t i = 0; i < rn; ++i) res[i] = xw[i] - res[i];
-    SpectrumOptions ro = decay_spectrum_options();
-    ro.zero_pad_factor = 2;  // a candidate's frequency only starts its fit
-    const Spectrum rs = amplitude_spectrum(res, fs, ro);
+    const Spectrum rs = amplitude_spectrum(res, fs, decay_spectrum_options());
     const auto rp = spectral_peaks(rs, 3.0 / (tw[rn - 1] - tw.front()), fs / 2, 60, 0.0);
     const double fm = fit->mode.natural_frequency_hz;
     const double rfloor = median(rs.magnitude);
@@ -510,8 +518,8 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     if (fd_fit * (tw[split] - tw.front()) >= min_cycles && fd_fit * (tw.back() - tw[split]) >= min_cycles) {
       double f_top = f.mode.natural_frequency_hz;
       for (const auto& m : f.extra_modes) f_top = std::max(f_top, m.natural_frequency_hz);
-      const Strided a = strided(tw.subspan(0, split), xw.subspan(0, split), fs, f_top, 1u << 13);
-      const Strided b = strided(tw.subspan(split), xw.subspan(split), fs, f_top, 1u << 13);
+      const Strided a = strided(tw.subspan(0, split), xw.subspan(0, split), fs, f_top, 1u << 12);
+      const Strided b = strided(tw.subspan(split), xw.subspan(split), fs, f_top, 1u << 12);
       auto early = fit_free_decay(a.t, a.x, so);
       auto late = fit_free_decay(b.t, b.x, so);
       if (early && late && early->covariance_ok && late->covariance_ok && early->converged && late->converged) {

@@ -1,76 +1,17 @@
 #include "sdofid/spectrum.hpp"
 
-#include <fftw3.h>
-
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <complex>
-#include <mutex>
 
-#include "fftw_lock.hpp"
+#include "fft.hpp"
 #include "sdofid/oscillator.hpp"
 
 namespace sdofid {
-namespace {
 
-// Owns an r2c plan, a c2r plan made on first use (planning costs more than a transform of
-// these sizes), and their buffers; plan creation and destruction take the planner lock.
-class RealFft {
- public:
-  explicit RealFft(std::size_t n) : n_(n) {
-    in_ = fftw_alloc_real(n);
-    out_ = fftw_alloc_complex(n / 2 + 1);
-    std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
-    forward_ = fftw_plan_dft_r2c_1d(static_cast<int>(n), in_, out_, FFTW_ESTIMATE);
-  }
-  ~RealFft() {
-    {
-      std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
-      fftw_destroy_plan(forward_);
-      if (backward_ != nullptr) fftw_destroy_plan(backward_);
-    }
-    fftw_free(in_);
-    fftw_free(out_);
-  }
-  RealFft(const RealFft&) = delete;
-  RealFft& operator=(const RealFft&) = delete;
-
-  double* real() { return in_; }
-  std::complex<double>* spectrum() { return reinterpret_cast<std::complex<double>*>(out_); }
-  void forward() { fftw_execute(forward_); }
-  void backward() {  // unnormalised: scales by n; overwrites spectrum()
-    if (backward_ == nullptr) {
-      // FFTW_ESTIMATE plans without touching the arrays, so the spectrum survives planning.
-      std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
-      backward_ = fftw_plan_dft_c2r_1d(static_cast<int>(n_), out_, in_, FFTW_ESTIMATE);
-    }
-    fftw_execute(backward_);
-  }
-  std::size_t size() const { return n_; }
-
- private:
-  std::size_t n_;
-  double* in_ = nullptr;
-  fftw_complex* out_ = nullptr;
-  fftw_plan forward_ = nullptr;
-  fftw_plan backward_ = nullptr;
-};
-
-// A length with small prime factors, at least n (FFTW is fastest on those).
-std::size_t good_fft_size(std::size_t n) {
-  std::size_t best = 1;
-  while (best < n) best <<= 1;
-  for (std::size_t p3 = 1; p3 < best; p3 *= 3) {
-    for (std::size_t p5 = p3; p5 < best; p5 *= 5) {
-      std::size_t m = p5;
-      while (m < n) m <<= 1;
-      best = std::min(best, m);
-    }
-  }
-  return best;
-}
-
-}  // namespace
+using detail::good_fft_size;
+using detail::RealFft;
 
 double window_value(SpectrumOptions::Window window, std::size_t i, std::size_t n) noexcept {
   const double u = n > 1 ? static_cast<double>(i) / static_cast<double>(n - 1) : 0.0;
@@ -108,7 +49,7 @@ Spectrum amplitude_spectrum(std::span<const double> x, double fs, const Spectrum
   const std::complex<double>* X = fft.spectrum();
   for (std::size_t k = 0; k < bins; ++k) {
     s.frequency_hz[k] = fs * static_cast<double>(k) / static_cast<double>(nfft);
-    s.magnitude[k] = std::abs(X[k]);
+    s.magnitude[k] = std::sqrt(std::norm(X[k]));  // no overflow at these scales: not hypot
   }
   return s;
 }
@@ -164,8 +105,11 @@ std::vector<double> bandpass(std::span<const double> x, double fs, double low_hz
   const std::size_t n = x.size();
   std::vector<double> y(x.begin(), x.end());
   if (n < 4 || !(fs > 0.0) || !(high_hz > low_hz)) return y;
-  // Pad to twice the length, with the record's mean, so that the filter does not wrap around.
-  const std::size_t nfft = good_fft_size(2 * n);
+  // Pad to twice the length, with the record's mean, so that the filter does not wrap around;
+  // up to 2^20 points to a power of two, whose plans other transforms share (planning costs
+  // more than the larger transform), beyond that as short as FFTW does well.
+  const std::size_t nfft =
+      2 * n <= (std::size_t{1} << 20) ? std::bit_ceil(2 * n) : good_fft_size(2 * n);
   RealFft fft(nfft);
   double mean = 0.0;
   for (double v : x) mean += v;

@@ -3,7 +3,6 @@
 #include "sdofid/sweep.hpp"
 
 #include <ceres/ceres.h>
-#include <fftw3.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -12,14 +11,15 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
-#include <mutex>
+#include <new>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <utility>
 
-#include "fftw_lock.hpp"
+#include "fft.hpp"
 
 namespace sdofid {
 
@@ -65,44 +65,6 @@ bool is_constant(std::span<const double> x) {
   const double scale = std::max(std::abs(*lo), std::abs(*hi));
   return *hi - *lo <= 1e-12 * scale || *hi == *lo;
 }
-
-// ---------------------------------------------------------------------------------------
-// FFTW: one real-to-complex plan of length n. Planning and destruction take the planner lock
-// (FFTW's planner is not thread-safe; fftw_execute is).
-class RealFft {
- public:
-  explicit RealFft(std::size_t n) : n_(n) {
-    std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
-    in_ = fftw_alloc_real(n);
-    out_ = fftw_alloc_complex(n / 2 + 1);
-    if (in_ != nullptr && out_ != nullptr) {
-      plan_ = fftw_plan_dft_r2c_1d(static_cast<int>(n), in_, out_, FFTW_ESTIMATE);
-    }
-  }
-  ~RealFft() {
-    std::lock_guard<std::mutex> lock(detail::fftw_planner_mutex());
-    if (plan_ != nullptr) fftw_destroy_plan(plan_);
-    fftw_free(in_);
-    fftw_free(out_);
-  }
-  RealFft(const RealFft&) = delete;
-  RealFft& operator=(const RealFft&) = delete;
-
-  [[nodiscard]] bool ok() const { return plan_ != nullptr; }
-  double* input() { return in_; }
-  // Transforms input() and writes lines 0..n/2 to `out`.
-  void execute(std::vector<cplx>& out) {
-    fftw_execute(plan_);
-    out.resize(n_ / 2 + 1);
-    for (std::size_t k = 0; k < out.size(); ++k) out[k] = cplx(out_[k][0], out_[k][1]);
-  }
-
- private:
-  std::size_t n_;
-  double* in_ = nullptr;
-  fftw_complex* out_ = nullptr;
-  fftw_plan plan_ = nullptr;
-};
 
 // Running mean over 2 m + 1 lines (fewer at the ends).
 template <class T>
@@ -238,18 +200,28 @@ Expected<FrfEstimate> estimate_frf(std::span<const double> input, std::span<cons
   std::vector<cplx> sxy(lines, 0.0);
   std::vector<cplx> xk, yk;
   {
-    RealFft fft(seg);
-    if (!fft.ok()) return make_error(ErrorCode::kInternal, "FFTW could not plan the transform");
+    std::optional<detail::RealFft> fft;
+    try {
+      fft.emplace(seg);
+    } catch (const std::bad_alloc&) {
+      return make_error(ErrorCode::kInternal,
+                        "not enough memory for a transform of " + std::to_string(seg) + " points");
+    }
+    double* in = fft->real();
+    const auto transform = [&](std::vector<cplx>& out) {
+      fft->forward();
+      out.assign(fft->spectrum(), fft->spectrum() + lines);
+    };
     const std::size_t step =
         whole ? n
               : std::max<std::size_t>(
                     1, seg - static_cast<std::size_t>(std::llround(options.overlap * seg)));
     std::size_t blocks = 0;
     for (std::size_t start = 0; start + seg <= n; start += step) {
-      for (std::size_t i = 0; i < seg; ++i) fft.input()[i] = (input[start + i] - mx) * window[i];
-      fft.execute(xk);
-      for (std::size_t i = 0; i < seg; ++i) fft.input()[i] = (output[start + i] - my) * window[i];
-      fft.execute(yk);
+      for (std::size_t i = 0; i < seg; ++i) in[i] = (input[start + i] - mx) * window[i];
+      transform(xk);
+      for (std::size_t i = 0; i < seg; ++i) in[i] = (output[start + i] - my) * window[i];
+      transform(yk);
       for (std::size_t k = 0; k < lines; ++k) {
         sxx[k] += std::norm(xk[k]);
         syy[k] += std::norm(yk[k]);

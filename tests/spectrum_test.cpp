@@ -1,0 +1,155 @@
+// Spectra, spectral peaks and the FFT band-pass, against closed-form values; and the FFT plans
+// they share (one per length and direction, cached for the process, executed from several
+// threads at once).
+#include "sdofid/spectrum.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <thread>
+#include <vector>
+
+namespace sdofid {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+std::vector<double> sines(std::size_t n, double fs,
+                          std::initializer_list<std::pair<double, double>> parts) {
+  std::vector<double> x(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const auto& [f, a] : parts)
+      x[i] += a * std::sin(2.0 * kPi * f * static_cast<double>(i) / fs);
+  }
+  return x;
+}
+
+// A sine on a bin, rectangular window, no padding: |X_k| = A n / 2, every other line ~0.
+TEST(Spectrum, BinCentredSineHasMagnitudeANOver2) {
+  const std::size_t n = 4096;
+  const double fs = 1000.0;
+  const double f = 100.0 * fs / static_cast<double>(n);
+  const auto x = sines(n, fs, {{f, 0.75}});
+  SpectrumOptions o;
+  o.window = SpectrumOptions::Window::kRectangular;
+  o.zero_pad_factor = 1;
+  const Spectrum s = amplitude_spectrum(x, fs, o);
+  ASSERT_EQ(s.magnitude.size(), n / 2 + 1);
+  EXPECT_NEAR(s.frequency_hz[100], f, 1e-12);
+  EXPECT_NEAR(s.magnitude[100], 0.75 * n / 2.0, 1e-9 * n);
+  EXPECT_NEAR(s.window_energy, static_cast<double>(n), 1e-9);
+  for (std::size_t k = 0; k < s.magnitude.size(); ++k) {
+    if (k != 100) {
+      EXPECT_LT(s.magnitude[k], 1e-8 * n) << k;
+    }
+  }
+}
+
+// White noise of std sigma: E|X_k|^2 = sigma^2 sum w_i^2 on every line, padded or not.
+TEST(Spectrum, WhiteNoisePowerIsSigmaSquaredTimesWindowEnergy) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  std::vector<double> x(1 << 14);
+  for (double& v : x) v = noise(rng);
+  for (const auto window :
+       {SpectrumOptions::Window::kHann, SpectrumOptions::Window::kTrailingHann}) {
+    for (const std::size_t pad : {1u, 4u}) {
+      SpectrumOptions o;
+      o.window = window;
+      o.zero_pad_factor = pad;
+      const Spectrum s = amplitude_spectrum(x, 100.0, o);
+      double power = 0.0;
+      for (std::size_t k = 8; k + 8 < s.magnitude.size(); ++k)
+        power += s.magnitude[k] * s.magnitude[k];
+      power /= static_cast<double>(s.magnitude.size() - 16);
+      // 8192 independent lines: the mean is within 5 % (about 4.5 of its std).
+      EXPECT_NEAR(power / (0.25 * s.window_energy), 1.0, 0.05) << pad;
+    }
+  }
+}
+
+TEST(Spectrum, WindowValues) {
+  using W = SpectrumOptions::Window;
+  EXPECT_DOUBLE_EQ(window_value(W::kRectangular, 3, 10), 1.0);
+  EXPECT_NEAR(window_value(W::kHann, 0, 11), 0.0, 1e-15);
+  EXPECT_NEAR(window_value(W::kHann, 5, 11), 1.0, 1e-15);
+  EXPECT_NEAR(window_value(W::kHann, 10, 11), 0.0, 1e-15);
+  EXPECT_DOUBLE_EQ(window_value(W::kTrailingHann, 2, 11), 1.0);  // flat first half
+  EXPECT_NEAR(window_value(W::kTrailingHann, 10, 11), 0.0, 1e-15);
+  EXPECT_NEAR(window_value(W::kTrailingHann, 8, 11), 0.5 + 0.5 * std::cos(2 * kPi * 0.3), 1e-15);
+}
+
+// Two sines off the bins: both found, the stronger first, each within a hundredth of an
+// unpadded bin, with its amplitude to within 2 % (Hann: peak = A sum(w) / 2).
+TEST(SpectralPeaks, TwoSinesOffTheBins) {
+  const std::size_t n = 8192;
+  const double fs = 1000.0, bin = fs / n;
+  const auto x = sines(n, fs, {{123.4567, 1.0}, {210.7071, 0.3}});
+  const Spectrum s = amplitude_spectrum(x, fs);  // Hann, padded 4 times
+  const auto peaks = spectral_peaks(s, 10.0, 400.0, 8, 0.05);
+  ASSERT_EQ(peaks.size(), 2u);
+  EXPECT_NEAR(peaks[0].frequency_hz, 123.4567, 0.01 * bin);
+  EXPECT_NEAR(peaks[1].frequency_hz, 210.7071, 0.01 * bin);
+  double sum_w = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum_w += window_value(SpectrumOptions::Window::kHann, i, n);
+  EXPECT_NEAR(peaks[0].magnitude / (sum_w / 2.0), 1.0, 0.02);
+  EXPECT_NEAR(peaks[1].magnitude / (0.3 * sum_w / 2.0), 1.0, 0.02);
+  // Limits: the band and the count.
+  EXPECT_EQ(spectral_peaks(s, 150.0, 400.0, 8, 0.05).front().bin, peaks[1].bin);
+  EXPECT_EQ(spectral_peaks(s, 10.0, 400.0, 1, 0.05).size(), 1u);
+}
+
+// Away from the ends, the band-pass keeps the in-band sine and removes the other.
+void expect_bandpass_separates(std::size_t n) {
+  const double fs = 1000.0;
+  const auto x = sines(n, fs, {{50.0, 1.0}, {200.0, 0.5}});
+  const auto y = bandpass(x, fs, 150.0, 250.0, 0.2);
+  ASSERT_EQ(y.size(), n);
+  const auto want = sines(n, fs, {{200.0, 0.5}});
+  double worst = 0.0;
+  for (std::size_t i = n / 8; i < n - n / 8; ++i) worst = std::max(worst, std::abs(y[i] - want[i]));
+  EXPECT_LT(worst, 0.01) << n;
+}
+
+TEST(Bandpass, KeepsTheBandAndRemovesTheRest) {
+  for (const std::size_t n : {500u, 1000u, 4321u, 20000u}) expect_bandpass_separates(n);
+}
+
+// Many lengths, 2^12 to 2^20 points forward and back, more than the plan cache holds (2^21
+// points in all), each right; then the first length again, after its plans were evicted.
+TEST(FftPlans, ManyLengthsStayRightAfterEviction) {
+  for (int k = 10; k <= 19; ++k)
+    expect_bandpass_separates(static_cast<std::size_t>(1.5 * (1 << k)));
+  const auto x = sines(std::size_t{1} << 19, 1000.0, {{123.4567, 1.0}});
+  SpectrumOptions o;
+  o.zero_pad_factor = 2;
+  const auto peaks = spectral_peaks(amplitude_spectrum(x, 1000.0, o), 10.0, 400.0, 1);
+  ASSERT_EQ(peaks.size(), 1u);
+  EXPECT_NEAR(peaks[0].frequency_hz, 123.4567, 1e-4);
+  expect_bandpass_separates(1536);
+}
+
+// Threads transforming at once with the same plans get what one thread gets, bit for bit.
+TEST(FftPlans, ThreadsShareThePlans) {
+  const auto x = sines(10000, 1000.0, {{50.0, 1.0}, {200.0, 0.5}});
+  const Spectrum want = amplitude_spectrum(x, 1000.0);
+  const std::vector<double> want_band = bandpass(x, 1000.0, 150.0, 250.0);
+  std::vector<int> mismatches(4, 0);
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < mismatches.size(); ++t) {
+    threads.emplace_back([&, t] {
+      for (int r = 0; r < 10; ++r) {
+        mismatches[t] += amplitude_spectrum(x, 1000.0).magnitude != want.magnitude;
+        mismatches[t] += bandpass(x, 1000.0, 150.0, 250.0) != want_band;
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  for (std::size_t t = 0; t < mismatches.size(); ++t) EXPECT_EQ(mismatches[t], 0) << t;
+}
+
+}  // namespace
+}  // namespace sdofid
