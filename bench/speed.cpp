@@ -400,6 +400,44 @@ int main(int argc, char** argv) {
       rows.push_back(std::move(row));
     }
   }
+  // Many short records in one process: what a record costs once the process is up and the FFT
+  // plans are made (sdof-id runs a batch with its records in turn, -j1).
+  const std::size_t kBatchRecords = a.quick ? 10 : 50, kBatchSamples = 10000;
+  ChildRun single_best, batch_best;
+  {
+    std::vector<std::string> batch_args = {a.sdof_id, "-j1", "--json"};
+    for (std::size_t i = 0; i < kBatchRecords; ++i) {
+      Case c;
+      c.samples = kBatchSamples;
+      c.zeta = 0.02;
+      c.file = dir / fmt("batch_%02zu.csv", i);
+      if (!write_decay_csv(c)) {
+        std::fprintf(stderr, "cannot write %s\n", c.file.c_str());
+        return 1;
+      }
+      batch_args.push_back(c.file.string());
+    }
+    std::vector<ChildRun> singles, batches;
+    for (int r = 0; r < std::max(3, a.repeats); ++r) {
+      singles.push_back(run_child({a.sdof_id, batch_args[3], "--json"}, dir / "sdof.out"));
+      batches.push_back(run_child(batch_args, dir / "sdof.out"));
+      if (!singles.back().ok || !batches.back().ok) {
+        std::fprintf(stderr, "  batch run failed (exit %d / %d)\n", singles.back().exit_code,
+                     batches.back().exit_code);
+        problems = true;
+      }
+    }
+    single_best = best_of(singles);
+    batch_best = best_of(batches);
+    std::fprintf(stderr, "batch: %zu records of %zu samples in one process %.3f s, one alone %.3f s\n",
+                 kBatchRecords, kBatchSamples, batch_best.wall_s, single_best.wall_s);
+    for (std::size_t i = 3; i < batch_args.size() && !a.keep_files; ++i) fs::remove(batch_args[i], ec);
+  }
+  std::vector<ChildRun> starts;
+  for (int r = 0; r < std::max(3, a.repeats); ++r)
+    starts.push_back(run_child({a.sdof_id, "--version"}, dir / "version.out"));
+  const ChildRun start_best = best_of(starts);
+
   if (a.keep_files) {
     std::fprintf(stderr, "kept the files in %s\n", dir.c_str());
   } else {
@@ -463,7 +501,8 @@ int main(int argc, char** argv) {
       "their sum. "
       "Parse MB/s is file bytes over read_csv's wall time; read_csv is single-threaded (its CPU "
       "time is given), "
-      "identify_free_decay's fit uses a second thread.\n\n";
+      "identify_free_decay's fit uses a second thread. These run in the benchmark's own process, "
+      "after earlier runs: its FFT plans are cached, as in a batch.\n\n";
   MarkdownTable st({"N", "case", "parse s", "parse MB/s", "parse CPU s", "preprocess s",
                     "identify s", "identify CPU s", "parse / preprocess / identify %",
                     "rest of sdof-id s"});
@@ -480,9 +519,16 @@ int main(int argc, char** argv) {
   }
   md += st.str() + "\n";
   md +=
-      "\"rest of sdof-id\": end-to-end wall time minus the in-process stages (process start, JSON "
-      "output; "
-      "negative values are timing noise between the runs).\n\n";
+      "\"rest of sdof-id\": end-to-end wall time minus the in-process stages: process start, "
+      "the first identification's one-off costs (FFTW planning, first touch of fresh memory), "
+      "JSON output; negative values are timing noise between the runs.\n\n";
+  md += fmt("One-off costs of a process: `sdof-id --version` takes %.1f ms (wall, best of %zu). "
+            "%zu records of %zu samples (common case) in one `sdof-id -j1 --json` take %.3f s, "
+            "%.1f ms a record, against %.1f ms for one such record alone: the rest, %.1f ms, is "
+            "paid once a process.\n\n",
+            1e3 * start_best.wall_s, starts.size(), kBatchRecords, kBatchSamples,
+            batch_best.wall_s, 1e3 * batch_best.wall_s / kBatchRecords, 1e3 * single_best.wall_s,
+            1e3 * (single_best.wall_s - batch_best.wall_s / kBatchRecords));
 
   // ---- Targets.
   auto find = [&](std::size_t n, const char* name) -> const Row* {
