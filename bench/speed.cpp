@@ -376,6 +376,17 @@ int main(int argc, char** argv) {
         row.stages.fn = st.fn;
         row.stages.zeta = st.zeta;
       }
+      // The in-process stages take seconds, not the minute of a pandas run: best of all the
+      // repeats at every size (a single run on this shared machine can be 30 % slow).
+      for (int r = reps; r < a.repeats; ++r) {
+        const Stages st = run_stages(row.c.file);
+        if (!st.ok) row.problem += "in-process: " + st.error + "; ";
+        parse.push_back(st.parse_s);
+        parse_cpu.push_back(st.parse_cpu_s);
+        prep.push_back(st.prep_s);
+        fit.push_back(st.fit_s);
+        fit_cpu.push_back(st.fit_cpu_s);
+      }
       row.sdof = best_of(sdof_runs);
       row.pandas = best_of(pandas_runs);
       row.stages.parse_s = min_finite(parse);
@@ -452,12 +463,13 @@ int main(int argc, char** argv) {
       fmt("`sdof-id FILE --json` (sdof-id %s) end to end against `%s -c \"import sys, pandas; "
           "pandas.read_csv(sys.argv[1])\" FILE` on the same file, side by side (alternating runs; "
           "best of %d "
-          "runs up to 2 M samples, 1 run above), warm page cache; %.0f s in all; load average %s "
+          "runs up to 2 M samples, 1 run above; the in-process stages best of %d at every size), "
+          "warm page cache; %.0f s in all; load average %s "
           "at the start, "
           "%s at the end (the machine is shared: wall times include waiting for a core, CPU times "
           "do not).\n\n",
           version.ok ? version.output.substr(0, version.output.find('\n')).c_str() : "?",
-          a.python.c_str(), a.repeats, total_s, load_start.c_str(), load_end.c_str());
+          a.python.c_str(), a.repeats, a.repeats, total_s, load_start.c_str(), load_end.c_str());
   md +=
       "Files: `time_s,accel_ms2` rows written with `%.6f,%.7f` (about 22 bytes a row) from "
       "simulate_free_decay: "

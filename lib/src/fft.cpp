@@ -32,9 +32,10 @@ struct RealFft::Plan {
 
 namespace {
 
-// The most recently used plans, up to a total length: enough for every size one
+// The most recently used plans, up to 2^21 points in all: enough for every length one
 // identification uses, while a batch of records of many lengths does not grow it without
-// bound (the twiddle factors take about 8 bytes a point).
+// bound (a plan holds its twiddle factors: 10 MB for a forward 2^20, the backward one of the
+// same length sharing most of them). Longer transforms are planned for their own use.
 class PlanCache {
  public:
   std::shared_ptr<RealFft::Plan> get(std::size_t n, Direction d) {

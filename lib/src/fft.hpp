@@ -1,8 +1,8 @@
 // Private: real FFTs of any length through FFTW, with the plans kept in a process-wide cache.
 //
 // Planning costs far more than a transform of the sizes used here (FFTW_ESTIMATE still
-// searches its solvers and computes every twiddle factor: 5-10 ms for 2^16-2^18 points on a
-// 2 GHz core, against well under a millisecond for the transform), so each (length,
+// searches its solvers and computes every twiddle factor: 5-15 ms for 2^15-2^18 points on a
+// 2 GHz core, against a few milliseconds at most for the transform), so each (length,
 // direction) is planned once per process and executed with FFTW's new-array functions, which
 // are safe to call from several threads on one plan. FFTW's planner itself is not
 // thread-safe: planning and destroying take one lock.

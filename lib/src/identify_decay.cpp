@@ -57,8 +57,10 @@ double median(std::vector<double> v) {
 
 // White-noise std from the median magnitude of a spectrum: |X| of complex Gaussian noise is
 // Rayleigh with median sigma sqrt(ln 2 sum w^2).
-double noise_from_spectrum(const Spectrum& s) {
-  return median(s.magnitude) / std::sqrt(std::log(2.0) * s.window_energy);
+// The noise std from the median line of a spectrum (`floor`): for white noise |X|^2 is
+// exponential with mean sigma^2 sum w^2, whose median is ln 2 times that.
+double noise_from_spectrum(const Spectrum& s, double floor) {
+  return floor / std::sqrt(std::log(2.0) * s.window_energy);
 }
 
 SpectrumOptions decay_spectrum_options() {
@@ -218,8 +220,8 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   const double f_search_lo = opt.band ? opt.band->low_hz : 1.5 / seg_duration;
   const double f_search_hi = opt.band ? std::min(opt.band->high_hz, fs / 2) : fs / 2;
   const std::vector<SpectralPeak> speaks = spectral_peaks(spec, f_search_lo, f_search_hi, 60, 0.01);
-  const double sigma = noise_from_spectrum(spec);
   const double spec_floor = median(spec.magnitude);
+  const double sigma = noise_from_spectrum(spec, spec_floor);
   double f_dom = speaks.empty() ? kNaN : speaks.front().frequency_hz;
   // A dominant "peak" barely above the noise floor is no resonance.
   if (!speaks.empty() && speaks.front().magnitude < 8.0 * spec_floor) f_dom = kNaN;
