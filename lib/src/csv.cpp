@@ -522,9 +522,9 @@ class Parser {
       return make_error(ErrorCode::kMalformedInput, "no data rows after the header", table_.source,
                         header_line_);
     }
-    for (auto& column : table_.columns) {  // give back a reservation that overshot
-      if (column.capacity() > column.size() + column.size() / 8 + 1024) column.shrink_to_fit();
-    }
+    // A reservation that overshot is not given back: its pages were never touched, so they
+    // take address space only, while shrink_to_fit would copy every column into fresh memory
+    // (a third of the parse time of a long file whose later rows are longer than its first).
     return std::move(table_);
   }
 
