@@ -189,6 +189,8 @@ Stages run_stages(const fs::path& file) {
   return s;
 }
 
+constexpr std::size_t kParseRepeats = 7;
+
 struct Row {
   Case c;
   ChildRun sdof, pandas;  // best of the repeats: wall, CPU and RSS each the minimum
@@ -387,6 +389,15 @@ int main(int argc, char** argv) {
         fit.push_back(st.fit_s);
         fit_cpu.push_back(st.fit_cpu_s);
       }
+      // Parse throughput is an absolute number (not a ratio to pandas measured alongside), and
+      // this machine's speed drifts by tens of percent within a run: read_csv alone, best of 7.
+      for (std::size_t r = parse.size(); r < kParseRepeats; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = process_cpu_s();
+        const auto table = sdofid::read_csv(row.c.file);
+        parse.push_back(table ? seconds_since(t0) : kNaN);
+        parse_cpu.push_back(table ? process_cpu_s() - c0 : kNaN);
+      }
       row.sdof = best_of(sdof_runs);
       row.pandas = best_of(pandas_runs);
       row.stages.parse_s = min_finite(parse);
@@ -463,13 +474,14 @@ int main(int argc, char** argv) {
       fmt("`sdof-id FILE --json` (sdof-id %s) end to end against `%s -c \"import sys, pandas; "
           "pandas.read_csv(sys.argv[1])\" FILE` on the same file, side by side (alternating runs; "
           "best of %d "
-          "runs up to 2 M samples, 1 run above; the in-process stages best of %d at every size), "
+          "runs up to 2 M samples, 1 run above; the in-process stages best of %d at every size, "
+          "read_csv best of %zu), "
           "warm page cache; %.0f s in all; load average %s "
           "at the start, "
           "%s at the end (the machine is shared: wall times include waiting for a core, CPU times "
           "do not).\n\n",
           version.ok ? version.output.substr(0, version.output.find('\n')).c_str() : "?",
-          a.python.c_str(), a.repeats, a.repeats, total_s, load_start.c_str(), load_end.c_str());
+          a.python.c_str(), a.repeats, a.repeats, kParseRepeats, total_s, load_start.c_str(), load_end.c_str());
   md +=
       "Files: `time_s,accel_ms2` rows written with `%.6f,%.7f` (about 22 bytes a row) from "
       "simulate_free_decay: "
