@@ -152,6 +152,7 @@ struct Stages {
   bool ok = false;
   std::string error;
   double parse_s = kNaN, parse_cpu_s = kNaN, prep_s = kNaN, fit_s = kNaN, fit_cpu_s = kNaN;
+  double fresh_parse_s = kNaN, fresh_parse_cpu_s = kNaN;  // read_csv in a fresh process
   double fn = kNaN, zeta = kNaN;
 };
 
@@ -255,7 +256,22 @@ int usage() {
 
 }  // namespace
 
+// `bench_speed --parse-once FILE`: read_csv once in this fresh process; prints wall and CPU s.
+int parse_once(const char* file) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = process_cpu_s();
+  const auto table = sdofid::read_csv(file);
+  const double wall = seconds_since(t0), cpu = process_cpu_s() - c0;
+  if (!table) {
+    std::fprintf(stderr, "%s\n", table.error().to_string().c_str());
+    return 1;
+  }
+  std::printf("%.9f %.9f\n", wall, cpu);
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc == 3 && std::string_view(argv[1]) == "--parse-once") return parse_once(argv[2]);
   Args a;
   for (int i = 1; i < argc; ++i) {
     const std::string_view k = argv[i];
@@ -308,6 +324,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   const std::string load_start = loadavg();
+  std::error_code self_ec;
+  const std::string self = fs::read_symlink("/proc/self/exe", self_ec).string();
+  if (self_ec) {
+    std::fprintf(stderr, "cannot find this program's path: %s\n", self_ec.message().c_str());
+    return 1;
+  }
 
   // Is pandas there? (and what its import alone costs)
   const bool have_pandas = access(a.python.c_str(), X_OK) == 0 &&
@@ -390,14 +412,21 @@ int main(int argc, char** argv) {
         fit_cpu.push_back(st.fit_cpu_s);
       }
       // Parse throughput is an absolute number (not a ratio to pandas measured alongside), and
-      // this machine's speed drifts by tens of percent within a run: read_csv alone, best of 7.
-      for (std::size_t r = parse.size(); r < kParseRepeats; ++r) {
-        const auto t0 = std::chrono::steady_clock::now();
-        const double c0 = process_cpu_s();
-        const auto table = sdofid::read_csv(row.c.file);
-        parse.push_back(table ? seconds_since(t0) : kNaN);
-        parse_cpu.push_back(table ? process_cpu_s() - c0 : kNaN);
+      // this machine's speed drifts by tens of percent within a run: read_csv alone, as sdof-id
+      // runs it, in a fresh process (this one's heap has seen every earlier run), best of 7.
+      std::vector<double> fresh, fresh_cpu;
+      for (std::size_t r = 0; r < kParseRepeats; ++r) {
+        const ChildRun c = run_child({self, "--parse-once", row.c.file.string()}, dir / "parse.out");
+        double w = kNaN, u = kNaN;
+        if (!c.ok || std::sscanf(c.output.c_str(), "%lf %lf", &w, &u) != 2) {
+          row.problem += "read_csv in a child failed; ";
+          break;
+        }
+        fresh.push_back(w);
+        fresh_cpu.push_back(u);
       }
+      row.stages.fresh_parse_s = min_finite(fresh);
+      row.stages.fresh_parse_cpu_s = min_finite(fresh_cpu);
       row.sdof = best_of(sdof_runs);
       row.pandas = best_of(pandas_runs);
       row.stages.parse_s = min_finite(parse);
@@ -413,10 +442,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "  %.1f MB: sdof-id %.3f s (CPU %.3f s, %.0f MB RSS), pandas %.3f s (CPU %.3f "
                    "s); parse %.3f s "
-                   "(%.0f MB/s), prep %.3f s, identify %.3f s%s%s\n",
+                   "(fresh process %.0f MB/s), prep %.3f s, identify %.3f s%s%s\n",
                    static_cast<double>(row.c.bytes) / 1e6, row.sdof.wall_s, row.sdof.user_s,
                    row.sdof.max_rss_mb, row.pandas.wall_s, row.pandas.user_s, row.stages.parse_s,
-                   static_cast<double>(row.c.bytes) / 1e6 / row.stages.parse_s, row.stages.prep_s,
+                   static_cast<double>(row.c.bytes) / 1e6 / row.stages.fresh_parse_s, row.stages.prep_s,
                    row.stages.fit_s, row.problem.empty() ? "" : "  PROBLEM: ", row.problem.c_str());
       if (!a.keep_files) fs::remove(row.c.file, ec);
       rows.push_back(std::move(row));
@@ -474,14 +503,13 @@ int main(int argc, char** argv) {
       fmt("`sdof-id FILE --json` (sdof-id %s) end to end against `%s -c \"import sys, pandas; "
           "pandas.read_csv(sys.argv[1])\" FILE` on the same file, side by side (alternating runs; "
           "best of %d "
-          "runs up to 2 M samples, 1 run above; the in-process stages best of %d at every size, "
-          "read_csv best of %zu), "
+          "runs up to 2 M samples, 1 run above; the in-process stages best of %d at every size), "
           "warm page cache; %.0f s in all; load average %s "
           "at the start, "
           "%s at the end (the machine is shared: wall times include waiting for a core, CPU times "
           "do not).\n\n",
           version.ok ? version.output.substr(0, version.output.find('\n')).c_str() : "?",
-          a.python.c_str(), a.repeats, a.repeats, kParseRepeats, total_s, load_start.c_str(), load_end.c_str());
+          a.python.c_str(), a.repeats, a.repeats, total_s, load_start.c_str(), load_end.c_str());
   md +=
       "Files: `time_s,accel_ms2` rows written with `%.6f,%.7f` (about 22 bytes a row) from "
       "simulate_free_decay: "
@@ -523,19 +551,20 @@ int main(int argc, char** argv) {
       "the same runs): "
       "read_csv = parse, to_time_record = preprocess, identify_free_decay = identify; shares of "
       "their sum. "
-      "Parse MB/s is file bytes over read_csv's wall time; read_csv is single-threaded (its CPU "
-      "time is given), "
       "identify_free_decay's fit uses a second thread. These run in the benchmark's own process, "
-      "after earlier runs: its FFT plans are cached, as in a batch.\n\n";
-  MarkdownTable st({"N", "case", "parse s", "parse MB/s", "parse CPU s", "preprocess s",
-                    "identify s", "identify CPU s", "parse / preprocess / identify %",
-                    "rest of sdof-id s"});
+      "after earlier runs: its FFT plans are cached, as in a batch. The parse throughput is "
+      "measured apart, as sdof-id reads a file: read_csv alone in a fresh process (`bench_speed "
+      "--parse-once FILE`), best of 7, MB/s = file bytes over its wall time; read_csv is "
+      "single-threaded (its CPU time is given).\n\n";
+  MarkdownTable st({"N", "case", "parse s", "parse CPU s", "fresh-process parse MB/s",
+                    "(by CPU time)", "preprocess s", "identify s", "identify CPU s",
+                    "parse / preprocess / identify %", "rest of sdof-id s"});
   for (const Row& r : rows) {
     const double mb = static_cast<double>(r.c.bytes) / 1e6;
     const double sum = r.stages.parse_s + r.stages.prep_s + r.stages.fit_s;
     st.add({human_n(r.c.samples), r.c.name, cell(r.stages.parse_s, "%.3f"),
-            cell(mb / r.stages.parse_s, "%.0f"), cell(r.stages.parse_cpu_s, "%.3f"),
-            cell(r.stages.prep_s, "%.4f"), cell(r.stages.fit_s, "%.3f"),
+            cell(r.stages.parse_cpu_s, "%.3f"), cell(mb / r.stages.fresh_parse_s, "%.0f"),
+            cell(mb / r.stages.fresh_parse_cpu_s, "%.0f"), cell(r.stages.prep_s, "%.4f"), cell(r.stages.fit_s, "%.3f"),
             cell(r.stages.fit_cpu_s, "%.3f"),
             fmt("%.0f / %.0f / %.0f", 100 * r.stages.parse_s / sum, 100 * r.stages.prep_s / sum,
                 100 * r.stages.fit_s / sum),
@@ -624,12 +653,13 @@ int main(int argc, char** argv) {
     std::string where;
     for (const Row& r : rows) {
       if (r.c.samples < 1000000) continue;
-      const double mbs = static_cast<double>(r.c.bytes) / 1e6 / r.stages.parse_s;
+      const double mbs = static_cast<double>(r.c.bytes) / 1e6 / r.stages.fresh_parse_s;
       if (mbs < worst) worst = mbs, where = human_n(r.c.samples) + " " + r.c.name;
-      worst_cpu = std::min(worst_cpu, static_cast<double>(r.c.bytes) / 1e6 / r.stages.parse_cpu_s);
+      worst_cpu =
+          std::min(worst_cpu, static_cast<double>(r.c.bytes) / 1e6 / r.stages.fresh_parse_cpu_s);
     }
     if (!where.empty())
-      tt.add({"CSV parsing >= 300 MB/s on one core (N >= 1 M)",
+      tt.add({"CSV parsing >= 300 MB/s on one core (N >= 1 M; read_csv in a fresh process)",
               fmt("slowest %.0f MB/s by wall time, %.0f MB/s by CPU time (%s)", worst, worst_cpu,
                   where.c_str()),
               both(worst >= 300, worst_cpu >= 300)});
