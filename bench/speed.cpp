@@ -367,7 +367,23 @@ int main(int argc, char** argv) {
       const int reps = n <= 2000000 ? a.repeats : 1;
       std::vector<ChildRun> sdof_runs, pandas_runs;
       std::vector<double> parse, parse_cpu, prep, fit, fit_cpu;
+      // Parse throughput is an absolute number (not a ratio to pandas measured alongside), and
+      // this machine's speed drifts by tens of percent over tens of seconds: read_csv alone, as
+      // sdof-id runs it, in a fresh process (this one's heap has seen every earlier run), 7
+      // times spread between the other runs, best of them.
+      std::vector<double> fresh, fresh_cpu;
+      const auto parse_in_child = [&] {
+        const ChildRun c = run_child({self, "--parse-once", row.c.file.string()}, dir / "parse.out");
+        double w = kNaN, u = kNaN;
+        if (!c.ok || std::sscanf(c.output.c_str(), "%lf %lf", &w, &u) != 2) {
+          row.problem += "read_csv in a child failed; ";
+          return;
+        }
+        fresh.push_back(w);
+        fresh_cpu.push_back(u);
+      };
       for (int r = 0; r < reps; ++r) {
+        parse_in_child();
         if (have_pandas) {
           ChildRun p =
               run_child({a.python, "-c", "import sys, pandas; pandas.read_csv(sys.argv[1])",
@@ -403,6 +419,7 @@ int main(int argc, char** argv) {
       // The in-process stages take seconds, not the minute of a pandas run: best of all the
       // repeats at every size (a single run on this shared machine can be 30 % slow).
       for (int r = reps; r < a.repeats; ++r) {
+        parse_in_child();
         const Stages st = run_stages(row.c.file);
         if (!st.ok) row.problem += "in-process: " + st.error + "; ";
         parse.push_back(st.parse_s);
@@ -411,20 +428,7 @@ int main(int argc, char** argv) {
         fit.push_back(st.fit_s);
         fit_cpu.push_back(st.fit_cpu_s);
       }
-      // Parse throughput is an absolute number (not a ratio to pandas measured alongside), and
-      // this machine's speed drifts by tens of percent within a run: read_csv alone, as sdof-id
-      // runs it, in a fresh process (this one's heap has seen every earlier run), best of 7.
-      std::vector<double> fresh, fresh_cpu;
-      for (std::size_t r = 0; r < kParseRepeats; ++r) {
-        const ChildRun c = run_child({self, "--parse-once", row.c.file.string()}, dir / "parse.out");
-        double w = kNaN, u = kNaN;
-        if (!c.ok || std::sscanf(c.output.c_str(), "%lf %lf", &w, &u) != 2) {
-          row.problem += "read_csv in a child failed; ";
-          break;
-        }
-        fresh.push_back(w);
-        fresh_cpu.push_back(u);
-      }
+      while (fresh.size() < kParseRepeats && row.problem.empty()) parse_in_child();
       row.stages.fresh_parse_s = min_finite(fresh);
       row.stages.fresh_parse_cpu_s = min_finite(fresh_cpu);
       row.sdof = best_of(sdof_runs);
