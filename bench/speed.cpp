@@ -382,6 +382,18 @@ int main(int argc, char** argv) {
         fresh.push_back(w);
         fresh_cpu.push_back(u);
       };
+      const auto stages_in_process = [&] {
+        const Stages st = run_stages(row.c.file);
+        if (!st.ok) row.problem += "in-process: " + st.error + "; ";
+        parse.push_back(st.parse_s);
+        parse_cpu.push_back(st.parse_cpu_s);
+        prep.push_back(st.prep_s);
+        fit.push_back(st.fit_s);
+        fit_cpu.push_back(st.fit_cpu_s);
+        row.stages.ok = st.ok;
+        row.stages.fn = st.fn;
+        row.stages.zeta = st.zeta;
+      };
       for (int r = 0; r < reps; ++r) {
         parse_in_child();
         if (have_pandas) {
@@ -405,28 +417,13 @@ int main(int argc, char** argv) {
           }
         }
         sdof_runs.push_back(std::move(c));
-        const Stages st = run_stages(row.c.file);
-        if (!st.ok) row.problem += "in-process: " + st.error + "; ";
-        parse.push_back(st.parse_s);
-        parse_cpu.push_back(st.parse_cpu_s);
-        prep.push_back(st.prep_s);
-        fit.push_back(st.fit_s);
-        fit_cpu.push_back(st.fit_cpu_s);
-        row.stages.ok = st.ok;
-        row.stages.fn = st.fn;
-        row.stages.zeta = st.zeta;
+        stages_in_process();
       }
       // The in-process stages take seconds, not the minute of a pandas run: best of all the
       // repeats at every size (a single run on this shared machine can be 30 % slow).
       for (int r = reps; r < a.repeats; ++r) {
         parse_in_child();
-        const Stages st = run_stages(row.c.file);
-        if (!st.ok) row.problem += "in-process: " + st.error + "; ";
-        parse.push_back(st.parse_s);
-        parse_cpu.push_back(st.parse_cpu_s);
-        prep.push_back(st.prep_s);
-        fit.push_back(st.fit_s);
-        fit_cpu.push_back(st.fit_cpu_s);
+        stages_in_process();
       }
       while (fresh.size() < kParseRepeats && row.problem.empty()) parse_in_child();
       row.stages.fresh_parse_s = min_finite(fresh);

@@ -98,7 +98,9 @@ TEST(SpectralPeaks, TwoSinesOffTheBins) {
   EXPECT_NEAR(peaks[0].magnitude / (sum_w / 2.0), 1.0, 0.02);
   EXPECT_NEAR(peaks[1].magnitude / (0.3 * sum_w / 2.0), 1.0, 0.02);
   // Limits: the band and the count.
-  EXPECT_EQ(spectral_peaks(s, 150.0, 400.0, 8, 0.05).front().bin, peaks[1].bin);
+  const auto upper = spectral_peaks(s, 150.0, 400.0, 8, 0.05);
+  ASSERT_FALSE(upper.empty());
+  EXPECT_EQ(upper.front().bin, peaks[1].bin);
   EXPECT_EQ(spectral_peaks(s, 10.0, 400.0, 1, 0.05).size(), 1u);
 }
 

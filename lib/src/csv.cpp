@@ -5,8 +5,8 @@
 // splitting, no std::string per cell): short cells eight bytes at a time, other
 // plain decimals by Clinger's fast path, the rest by std::from_chars; anything
 // the fast path does not accept falls back to a careful per-line parser that
-// also produces the error messages. Memory: the columns, reserved from the bytes-per-row seen
-// so far, plus one 1 MiB read buffer.
+// also produces the error messages. Memory: the columns, reserved from the
+// bytes per row seen so far, plus one 1 MiB read buffer.
 #include "sdofid/csv.hpp"
 
 #include <algorithm>

@@ -23,7 +23,6 @@ class RealFft {
   RealFft(const RealFft&) = delete;
   RealFft& operator=(const RealFft&) = delete;
 
-  [[nodiscard]] std::size_t size() const noexcept { return n_; }
   [[nodiscard]] double* real() noexcept { return in_; }
   [[nodiscard]] std::complex<double>* spectrum() noexcept { return out_; }
   /// spectrum() = DFT of real(): X_k = sum_i x_i exp(-2 pi i k / n), k = 0 .. n / 2.
