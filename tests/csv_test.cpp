@@ -393,6 +393,43 @@ TEST(CsvNumbers, ShortPathRefusesWhatIsNotANumber) {
   }
 }
 
+// Rows the two-column short path leaves to the others, between runs it takes: exponents, a
+// blank around a cell, CRLF, a comment line. Values and line bookkeeping must not change.
+TEST(CsvNumbers, ShortPairRunsHandOverEveryOtherRow) {
+  std::string text = "t,x\n";
+  std::vector<std::pair<double, double>> want;
+  const auto run = [&](int rows) {
+    for (int i = 0; i < rows; ++i) {
+      text += "0.125,-1.5\n";
+      want.emplace_back(0.125, -1.5);
+    }
+  };
+  run(8);
+  text += "1.5e3,2.5E-2\n";
+  want.emplace_back(1500.0, 0.025);
+  run(8);
+  text += "7.25, -3.5\n";
+  want.emplace_back(7.25, -3.5);
+  run(8);
+  text += "# pause\n";  // a jump in the line numbers
+  run(8);
+  text += "0.5,0.75\r\n";
+  want.emplace_back(0.5, 0.75);
+  run(8);
+  text += "12345678.5,1\n";  // 8 digits before the mark: not a short cell
+  want.emplace_back(12345678.5, 1.0);
+  run(8);
+  const Table t = parse_ok(text);
+  ASSERT_EQ(t.columns[0].size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(t.columns[0][i], want[i].first) << i;
+    EXPECT_EQ(t.columns[1][i], want[i].second) << i;
+  }
+  ASSERT_EQ(t.line_jumps.size(), 1u);
+  EXPECT_EQ(t.line_jumps[0].first, 26u);   // row index after the comment
+  EXPECT_EQ(t.line_jumps[0].second, 29u);  // its line number
+}
+
 TEST(CsvTimeUnits, TimeHeaders) {
   const std::pair<const char*, double> cases[] = {
       {"t", 1.0},

@@ -7,10 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <random>
 #include <thread>
 #include <vector>
+
+#include "../lib/src/fft.hpp"  // the private transform under every spectrum
 
 namespace sdofid {
 namespace {
@@ -122,6 +125,76 @@ TEST(Bandpass, KeepsTheBandAndRemovesTheRest) {
 
 // Many lengths, 2^12 to 2^20 points forward and back, more than the plan cache holds (2^21
 // points in all), each right; then the first length again, after its plans were evicted.
+// The DFT summed directly in long double, X_k = sum_i x_i exp(-2 pi i k i / n), k = 0 .. n / 2.
+std::vector<std::complex<long double>> direct_dft(const std::vector<double>& x) {
+  const std::size_t n = x.size();
+  std::vector<std::complex<long double>> root(n), X(n / 2 + 1);
+  for (std::size_t j = 0; j < n; ++j) {
+    root[j] = std::polar(1.0L, -2.0L * std::numbers::pi_v<long double> *
+                                   static_cast<long double>(j) / static_cast<long double>(n));
+  }
+  for (std::size_t k = 0; k <= n / 2; ++k) {
+    for (std::size_t i = 0; i < n; ++i) X[k] += static_cast<long double>(x[i]) * root[(k * i) % n];
+  }
+  return X;
+}
+
+// Even lengths go through a complex FFT of half the length and a split, odd ones through
+// FFTW's real transform: both must be the DFT, to rounding, at every length.
+TEST(RealFft, ForwardIsTheDftAndBackwardItsUnnormalisedInverse) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g;
+  for (std::size_t n : {1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 30, 64, 97, 100, 250, 1000, 1024, 4096}) {
+    SCOPED_TRACE(n);
+    std::vector<double> x(n);
+    for (double& v : x) v = g(rng);
+    detail::RealFft fft(n);
+    std::copy(x.begin(), x.end(), fft.real());
+    fft.forward();
+    const auto X = direct_dft(x);
+    const double tol = 1e-13 * std::sqrt(static_cast<double>(n)) * 4.0;
+    for (std::size_t k = 0; k <= n / 2; ++k) {
+      EXPECT_NEAR(fft.spectrum()[k].real(), static_cast<double>(X[k].real()), tol) << k;
+      EXPECT_NEAR(fft.spectrum()[k].imag(), static_cast<double>(X[k].imag()), tol) << k;
+    }
+    // The input is kept; backward() returns n times it.
+    for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(fft.real()[i], x[i]);
+    fft.backward();
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_NEAR(fft.real()[i], static_cast<double>(n) * x[i], tol * static_cast<double>(n));
+    }
+  }
+}
+
+// backward() of a spectrum that is not of a real signal's form reads, as FFTW's c2r does, only
+// the real parts of the lines at 0 and (even n) n / 2.
+TEST(RealFft, BackwardIgnoresTheImaginaryPartsOfTheEndLines) {
+  for (std::size_t n : {8, 9, 64, 65}) {
+    SCOPED_TRACE(n);
+    detail::RealFft fft(n);
+    std::complex<double>* X = fft.spectrum();
+    std::vector<std::complex<double>> lines(n / 2 + 1);
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      lines[k] = {std::cos(0.7 * static_cast<double>(k)), std::sin(1.3 * static_cast<double>(k))};
+    }
+    std::copy(lines.begin(), lines.end(), X);
+    fft.backward();
+    for (std::size_t i = 0; i < n; ++i) {
+      // x_i = sum over all n lines, the upper half the conjugates of the lower.
+      long double sum = lines[0].real();
+      for (std::size_t k = 1; k < n - k; ++k) {
+        const long double phase = 2.0L * std::numbers::pi_v<long double> *
+                                  static_cast<long double>((k * i) % n) /
+                                  static_cast<long double>(n);
+        sum += 2.0L * (static_cast<long double>(lines[k].real()) * std::cos(phase) -
+                       static_cast<long double>(lines[k].imag()) * std::sin(phase));
+      }
+      if (n % 2 == 0) sum += lines[n / 2].real() * (i % 2 == 0 ? 1.0L : -1.0L);
+      EXPECT_NEAR(fft.real()[i], static_cast<double>(sum), 1e-12 * static_cast<double>(n)) << i;
+    }
+  }
+}
+
 TEST(FftPlans, ManyLengthsStayRightAfterEviction) {
   for (int k = 10; k <= 19; ++k)
     expect_bandpass_separates(static_cast<std::size_t>(1.5 * (1 << k)));

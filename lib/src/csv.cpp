@@ -293,7 +293,10 @@ inline const char* parse_short_decimal(const char* p, char mark, double& out) {
                                                 100000, 1000000, 10000000, 100000000};
   const bool negative = *p == '-';
   p += negative;
-  const DigitRun whole = digit_run(load8(p));
+  // One digit before the mark, as in most normalised data, needs no word of digits.
+  const DigitRun whole = p[1] == mark && static_cast<unsigned char>(p[0] - '0') <= 9
+                             ? DigitRun{1, static_cast<std::uint64_t>(p[0] - '0')}
+                             : digit_run(load8(p));
   if (whole.count == 8) return nullptr;  // perhaps longer: the general path
   p += whole.count;
   DigitRun frac{0, 0};
@@ -302,7 +305,9 @@ inline const char* parse_short_decimal(const char* p, char mark, double& out) {
     if (frac.count == 8) return nullptr;
     p += 1 + frac.count;
   }
-  if (whole.count + frac.count == 0 || *p == 'e' || *p == 'E') return nullptr;
+  // An exponent ('e' after the digits) is left to the caller's check of what follows the
+  // number, which fails for it: the general path then takes the cell.
+  if (whole.count + frac.count == 0) return nullptr;
   // At most 14 digits: m < 2^53, exact, and m / 10^k is Clinger's fast path.
   const std::uint64_t m = whole.value * kIntPow10[frac.count] + frac.value;
   const double v = static_cast<double>(static_cast<std::int64_t>(m)) / kPow10[frac.count];
@@ -651,8 +656,44 @@ class Parser {
 
   // As many rows from p as fast_row takes and the columns have room for; returns the end
   // of the last one (p when the first is not for the fast path).
+  // The commonest row of all, two short numbers, the delimiter between them and nothing else
+  // but the line end; `p` at least 48 bytes from the end of the input. Returns the start of
+  // the next line, or nullptr (nothing kept) for any other row.
+  template <bool kDecimalComma>
+  const char* short_pair(const char* p) {
+    constexpr char kMark = kDecimalComma ? ',' : '.';
+    double a, b;
+    const char* q = parse_short_decimal(p, kMark, a);
+    if (q == nullptr || *q != table_.delimiter) return nullptr;
+    q = parse_short_decimal(q + 1, kMark, b);
+    if (q == nullptr) return nullptr;
+    q += *q == '\r';
+    if (*q != '\n') return nullptr;
+    table_.columns[0].push_back(a);
+    table_.columns[1].push_back(b);
+    return q + 1;
+  }
+
   template <bool kBlankSeparated, bool kDecimalComma>
   const char* fast_rows(const char* p, const char* end) {
+    if constexpr (!kBlankSeparated) {
+      if (ncols_ == 2 && rows_ > 0) {  // rows_ > 0: record_row's first-row case is done
+        std::size_t taken = 0;
+        const std::size_t room = row_capacity_ - rows_;
+        while (taken < room && end - p >= 48) {
+          const char* q = short_pair<kDecimalComma>(p);
+          if (q == nullptr) break;
+          p = q;
+          ++taken;
+        }
+        if (taken > 0) {  // consecutive lines: record_row's bookkeeping at once
+          if (line_ != last_row_line_) table_.line_jumps.emplace_back(rows_, line_ + 1);
+          line_ += taken;
+          rows_ += taken;
+          last_row_line_ = line_;
+        }
+      }
+    }
     while (p < end && rows_ < row_capacity_ && fast_row<kBlankSeparated, kDecimalComma>(p, end)) {
       record_row(++line_);
     }

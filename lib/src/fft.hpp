@@ -1,11 +1,12 @@
 // Private: real FFTs of any length through FFTW, with the plans kept in a process-wide cache.
 //
-// Planning costs far more than a transform of the sizes used here (FFTW_ESTIMATE still
-// searches its solvers and computes every twiddle factor: 5-15 ms for 2^15-2^18 points on a
-// 2 GHz core, against a few milliseconds at most for the transform), so each (length,
-// direction) is planned once per process and executed with FFTW's new-array functions, which
-// are safe to call from several threads on one plan. FFTW's planner itself is not
-// thread-safe: planning and destroying take one lock.
+// Planning costs more than a transform of the sizes used here. FFTW_ESTIMATE still searches
+// its solvers: for a real transform 6-70 ms at 2^13-2^21 points on a 2 GHz core, for a complex
+// one of half the length 1-8 ms. So an even length n goes through a complex FFT of n / 2 points
+// and an O(n) split (both directions through the one forward plan), an odd one through FFTW's
+// real transforms. Each plan is made once per process and executed with FFTW's new-array
+// functions, which are safe to call from several threads on one plan. FFTW's planner itself
+// is not thread-safe: planning and destroying take one lock.
 #pragma once
 
 #include <complex>

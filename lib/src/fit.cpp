@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
+#include <system_error>
 #include <thread>
 
 #include "sdofid/oscillator.hpp"
@@ -194,10 +196,23 @@ NormalEquations accumulate(const Grid& g, std::span<const double> x, const Layou
         });
   };
   NormalEquations ne, b;
+  // A thread costs tens of microseconds to start here: worth it only for long records (and
+  // where none can be had, one thread does both halves).
+  constexpr std::size_t kParallelSamples = std::size_t{1} << 15;
   const std::size_t mid = x.size() / 2;
-  std::thread worker([&] { part(mid, x.size(), b); });
+  std::optional<std::thread> worker;
+  if (x.size() >= kParallelSamples) {
+    try {
+      worker.emplace([&] { part(mid, x.size(), b); });
+    } catch (const std::system_error&) {
+    }
+  }
   part(0, mid, ne);
-  worker.join();
+  if (worker) {
+    worker->join();
+  } else {
+    part(mid, x.size(), b);
+  }
   ne.jtj += b.jtj;
   ne.jtr += b.jtr;
   const Eigen::MatrixXd full = ne.jtj.selfadjointView<Eigen::Lower>();

@@ -6,7 +6,10 @@
 #include <cstdio>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <string>
+#include <system_error>
+#include <thread>
 
 #include "sdofid/fit.hpp"
 #include "sdofid/identify.hpp"
@@ -522,12 +525,33 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
       for (const auto& m : f.extra_modes) f_top = std::max(f_top, m.natural_frequency_hz);
       const Strided a = strided(tw.subspan(0, split), xw.subspan(0, split), fs, f_top, 1u << 12);
       const Strided b = strided(tw.subspan(split), xw.subspan(split), fs, f_top, 1u << 12);
-      auto early = fit_free_decay(a.t, a.x, so);
-      auto late = fit_free_decay(b.t, b.x, so);
-      if (early && late && early->covariance_ok && late->covariance_ok && early->converged && late->converged) {
+      // Independent fits: the late part on a second thread (inline when none can be had).
+      std::optional<Expected<DecayFitResult>> late_slot;
+      std::optional<Expected<DecayFitResult>> early_slot;
+      {
+        std::optional<std::jthread> helper;
+        try {
+          helper.emplace([&]() noexcept {
+            try {
+              late_slot = fit_free_decay(b.t, b.x, so);
+            } catch (...) {  // no result: no drift check
+            }
+          });
+        } catch (const std::system_error&) {
+          late_slot = fit_free_decay(b.t, b.x, so);
+        }
+        early_slot = fit_free_decay(a.t, a.x, so);
+      }  // the helper joined
+      const Expected<DecayFitResult>& early = *early_slot;
+      const bool both = early && late_slot && *late_slot;
+      if (both && early->covariance_ok && (*late_slot)->covariance_ok && early->converged &&
+          (*late_slot)->converged) {
+        const DecayFitResult& late = **late_slot;
         const double f1 = damped_frequency_hz(early->mode.natural_frequency_hz, early->mode.damping_ratio);
-        const double f2 = damped_frequency_hz(late->mode.natural_frequency_hz, late->mode.damping_ratio);
-        const double se = std::hypot(early->mode.natural_frequency_hz_std, late->mode.natural_frequency_hz_std);
+        const double f2 =
+            damped_frequency_hz(late.mode.natural_frequency_hz, late.mode.damping_ratio);
+        const double se =
+            std::hypot(early->mode.natural_frequency_hz_std, late.mode.natural_frequency_hz_std);
         if (f1 > 0 && f2 > 0 && std::abs(f2 - f1) > 0.02 * f1 && std::abs(f2 - f1) > 4.0 * se) {
           id.warnings.push_back("the frequency drifts with amplitude: the period " +
                                 std::string(f2 > f1 ? "shortens" : "lengthens") + " from " +
