@@ -654,8 +654,6 @@ class Parser {
     return false;
   }
 
-  // As many rows from p as fast_row takes and the columns have room for; returns the end
-  // of the last one (p when the first is not for the fast path).
   // The commonest row of all, two short numbers, the delimiter between them and nothing else
   // but the line end; `p` at least 48 bytes from the end of the input. Returns the start of
   // the next line, or nullptr (nothing kept) for any other row.
@@ -674,6 +672,8 @@ class Parser {
     return q + 1;
   }
 
+  // As many rows from p as short_pair and fast_row take and the columns have room for; returns the
+  // end of the last one (p when the first is not for the fast path).
   template <bool kBlankSeparated, bool kDecimalComma>
   const char* fast_rows(const char* p, const char* end) {
     if constexpr (!kBlankSeparated) {

@@ -57,8 +57,8 @@ std::vector<std::complex<double>> half_twiddles(std::size_t n) {
 
 // The most recently used plans, up to 2^21 points in all: enough for every length one
 // identification uses, while a batch of records of many lengths does not grow it without
-// bound (a plan holds its twiddle factors: 10 MB for a forward 2^20, the backward one of the
-// same length sharing most of them). Longer transforms are planned for their own use.
+// bound (a plan holds its twiddle factors, several MB for 2^20 points; an even length has one
+// plan for both directions). Longer transforms are planned for their own use.
 class PlanCache {
  public:
   std::shared_ptr<RealFft::Plan> get(std::size_t n, Direction d) {
