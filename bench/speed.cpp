@@ -373,7 +373,8 @@ int main(int argc, char** argv) {
       // times spread between the other runs, best of them.
       std::vector<double> fresh, fresh_cpu;
       const auto parse_in_child = [&] {
-        const ChildRun c = run_child({self, "--parse-once", row.c.file.string()}, dir / "parse.out");
+        const ChildRun c =
+            run_child({self, "--parse-once", row.c.file.string()}, dir / "parse.out");
         double w = kNaN, u = kNaN;
         if (!c.ok || std::sscanf(c.output.c_str(), "%lf %lf", &w, &u) != 2) {
           row.problem += "read_csv in a child failed; ";
@@ -446,8 +447,9 @@ int main(int argc, char** argv) {
                    "(fresh process %.0f MB/s), prep %.3f s, identify %.3f s%s%s\n",
                    static_cast<double>(row.c.bytes) / 1e6, row.sdof.wall_s, row.sdof.user_s,
                    row.sdof.max_rss_mb, row.pandas.wall_s, row.pandas.user_s, row.stages.parse_s,
-                   static_cast<double>(row.c.bytes) / 1e6 / row.stages.fresh_parse_s, row.stages.prep_s,
-                   row.stages.fit_s, row.problem.empty() ? "" : "  PROBLEM: ", row.problem.c_str());
+                   static_cast<double>(row.c.bytes) / 1e6 / row.stages.fresh_parse_s,
+                   row.stages.prep_s, row.stages.fit_s,
+                   row.problem.empty() ? "" : "  PROBLEM: ", row.problem.c_str());
       if (!a.keep_files) fs::remove(row.c.file, ec);
       rows.push_back(std::move(row));
     }
@@ -481,9 +483,11 @@ int main(int argc, char** argv) {
     }
     single_best = best_of(singles);
     batch_best = best_of(batches);
-    std::fprintf(stderr, "batch: %zu records of %zu samples in one process %.3f s, one alone %.3f s\n",
+    std::fprintf(stderr,
+                 "batch: %zu records of %zu samples in one process %.3f s, one alone %.3f s\n",
                  kBatchRecords, kBatchSamples, batch_best.wall_s, single_best.wall_s);
-    for (std::size_t i = 3; i < batch_args.size() && !a.keep_files; ++i) fs::remove(batch_args[i], ec);
+    for (std::size_t i = 3; i < batch_args.size() && !a.keep_files; ++i)
+      fs::remove(batch_args[i], ec);
   }
   std::vector<ChildRun> starts;
   for (int r = 0; r < std::max(3, a.repeats); ++r)
@@ -555,8 +559,10 @@ int main(int argc, char** argv) {
       "identify_free_decay's fit uses a second thread. These run in the benchmark's own process, "
       "after earlier runs: its FFT plans are cached, as in a batch. The parse throughput is "
       "measured apart, as sdof-id reads a file: read_csv alone in a fresh process (`bench_speed "
-      "--parse-once FILE`), best of 7, MB/s = file bytes over its wall time; read_csv is "
-      "single-threaded (its CPU time is given).\n\n";
+      "--parse-once FILE`), best of " +
+      std::to_string(kParseRepeats) +
+      ", MB/s = file bytes over its wall time; read_csv is single-threaded (its CPU time is "
+      "given).\n\n";
   MarkdownTable st({"N", "case", "parse s", "parse CPU s", "fresh-process parse MB/s",
                     "(by CPU time)", "preprocess s", "identify s", "identify CPU s",
                     "parse / preprocess / identify %", "rest of sdof-id s"});
@@ -565,8 +571,8 @@ int main(int argc, char** argv) {
     const double sum = r.stages.parse_s + r.stages.prep_s + r.stages.fit_s;
     st.add({human_n(r.c.samples), r.c.name, cell(r.stages.parse_s, "%.3f"),
             cell(r.stages.parse_cpu_s, "%.3f"), cell(mb / r.stages.fresh_parse_s, "%.0f"),
-            cell(mb / r.stages.fresh_parse_cpu_s, "%.0f"), cell(r.stages.prep_s, "%.4f"), cell(r.stages.fit_s, "%.3f"),
-            cell(r.stages.fit_cpu_s, "%.3f"),
+            cell(mb / r.stages.fresh_parse_cpu_s, "%.0f"), cell(r.stages.prep_s, "%.4f"),
+            cell(r.stages.fit_s, "%.3f"), cell(r.stages.fit_cpu_s, "%.3f"),
             fmt("%.0f / %.0f / %.0f", 100 * r.stages.parse_s / sum, 100 * r.stages.prep_s / sum,
                 100 * r.stages.fit_s / sum),
             cell(r.sdof.wall_s - sum, "%.3f")});
@@ -576,13 +582,14 @@ int main(int argc, char** argv) {
       "\"rest of sdof-id\": end-to-end wall time minus the in-process stages: process start, "
       "the first identification's one-off costs (FFTW planning, first touch of fresh memory), "
       "JSON output; negative values are timing noise between the runs.\n\n";
-  md += fmt("One-off costs of a process: `sdof-id --version` takes %.1f ms (wall, best of %zu). "
-            "%zu records of %zu samples (common case) in one `sdof-id -j1 --json` take %.3f s, "
-            "%.1f ms a record, against %.1f ms for one such record alone: the rest, %.1f ms, is "
-            "paid once a process.\n\n",
-            1e3 * start_best.wall_s, starts.size(), kBatchRecords, kBatchSamples,
-            batch_best.wall_s, 1e3 * batch_best.wall_s / kBatchRecords, 1e3 * single_best.wall_s,
-            1e3 * (single_best.wall_s - batch_best.wall_s / kBatchRecords));
+  md +=
+      fmt("One-off costs of a process: `sdof-id --version` takes %.1f ms (wall, best of %zu). "
+          "%zu records of %zu samples (common case) in one `sdof-id -j1 --json` take %.3f s, "
+          "%.1f ms a record, against %.1f ms for one such record alone: the rest, %.1f ms, is "
+          "paid once a process.\n\n",
+          1e3 * start_best.wall_s, starts.size(), kBatchRecords, kBatchSamples, batch_best.wall_s,
+          1e3 * batch_best.wall_s / kBatchRecords, 1e3 * single_best.wall_s,
+          1e3 * (single_best.wall_s - batch_best.wall_s / kBatchRecords));
 
   // ---- Targets.
   auto find = [&](std::size_t n, const char* name) -> const Row* {

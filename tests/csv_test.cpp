@@ -370,7 +370,8 @@ TEST(CsvNumbers, ShortCellsOfEveryLengthEqualFromChars) {
         const std::string& s = col == 0 ? cells[i] : cells[cells.size() - 1 - i];
         double want = 0.0;
         std::from_chars(s.data(), s.data() + s.size(), want);
-        EXPECT_EQ(std::bit_cast<std::uint64_t>(t.columns[col][i]), std::bit_cast<std::uint64_t>(want))
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(t.columns[col][i]),
+                  std::bit_cast<std::uint64_t>(want))
             << s << (comma ? " (decimal comma)" : "");
       }
     }

@@ -271,7 +271,8 @@ inline DigitRun digit_run(std::uint64_t word) {
   std::uint64_t v = (t << half) << half;
   v = v * 10 + (v >> 8);
   v = (((v & 0x000000FF000000FFu) * 0x000F424000000064u) +
-       (((v >> 16) & 0x000000FF000000FFu) * 0x0000271000000001u)) >> 32;
+       (((v >> 16) & 0x000000FF000000FFu) * 0x0000271000000001u)) >>
+      32;
   return {count, v};
 }
 
@@ -283,10 +284,11 @@ inline std::uint64_t load8(const char* p) {
 }
 
 // parse_simple_decimal for the common short cell, [-]digits[mark digits] with at most 7
-// digits on either side of the mark and no exponent, eight bytes at a time (no branch per
-// digit, and none on the sign). Reads at most 18 bytes from p: the caller guarantees that
-// many. Returns the end of the number, or nullptr for anything else (parse_simple_decimal
-// takes that); where both take a cell they give the same value.
+// digits on either side of the mark, eight bytes at a time (no branch per digit, and none on
+// the sign). Reads at most 18 bytes from p: the caller guarantees that many. Returns the end
+// of the digits, or nullptr for anything else (parse_simple_decimal takes that); the caller
+// checks that a delimiter or the line end follows, which refuses an exponent. Where both
+// take a cell they give the same value.
 inline const char* parse_short_decimal(const char* p, char mark, double& out) {
   static constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8};
   static constexpr std::uint64_t kIntPow10[] = {1,      10,      100,      1000,     10000,
@@ -305,8 +307,6 @@ inline const char* parse_short_decimal(const char* p, char mark, double& out) {
     if (frac.count == 8) return nullptr;
     p += 1 + frac.count;
   }
-  // An exponent ('e' after the digits) is left to the caller's check of what follows the
-  // number, which fails for it: the general path then takes the cell.
   if (whole.count + frac.count == 0) return nullptr;
   // At most 14 digits: m < 2^53, exact, and m / 10^k is Clinger's fast path.
   const std::uint64_t m = whole.value * kIntPow10[frac.count] + frac.value;
@@ -571,14 +571,15 @@ class Parser {
 #endif
   }
 
-  void record_row(std::size_t line) {
+  // `count` rows on consecutive lines from `first_line` on.
+  void record_rows(std::size_t first_line, std::size_t count = 1) {
     if (rows_ == 0) {
-      table_.first_row_line = line;
-    } else if (line != last_row_line_ + 1) {
-      table_.line_jumps.emplace_back(rows_, line);
+      table_.first_row_line = first_line;
+    } else if (first_line != last_row_line_ + 1) {
+      table_.line_jumps.emplace_back(rows_, first_line);
     }
-    last_row_line_ = line;
-    ++rows_;
+    last_row_line_ = first_line + count - 1;
+    rows_ += count;
   }
 
   // The common case, straight from the buffer: ncols numbers separated by the
@@ -602,8 +603,8 @@ class Parser {
       }
       double v;
       // Far enough from the end of the input for the 8-byte loads: the short-number path.
-      if (const char* q = end - p >= 32 ? parse_short_decimal(p, kDecimalComma ? ',' : '.', v)
-                                        : nullptr;
+      if (const char* q =
+              end - p >= 32 ? parse_short_decimal(p, kDecimalComma ? ',' : '.', v) : nullptr;
           q != nullptr) {
         p = q;
       } else if constexpr (kDecimalComma) {  // the cell with '.' for ',' into a small buffer
@@ -677,7 +678,7 @@ class Parser {
   template <bool kBlankSeparated, bool kDecimalComma>
   const char* fast_rows(const char* p, const char* end) {
     if constexpr (!kBlankSeparated) {
-      if (ncols_ == 2 && rows_ > 0) {  // rows_ > 0: record_row's first-row case is done
+      if (ncols_ == 2) {
         std::size_t taken = 0;
         const std::size_t room = row_capacity_ - rows_;
         while (taken < room && end - p >= 48) {
@@ -686,16 +687,14 @@ class Parser {
           p = q;
           ++taken;
         }
-        if (taken > 0) {  // consecutive lines: record_row's bookkeeping at once
-          if (line_ != last_row_line_) table_.line_jumps.emplace_back(rows_, line_ + 1);
+        if (taken > 0) {
+          record_rows(line_ + 1, taken);
           line_ += taken;
-          rows_ += taken;
-          last_row_line_ = line_;
         }
       }
     }
     while (p < end && rows_ < row_capacity_ && fast_row<kBlankSeparated, kDecimalComma>(p, end)) {
-      record_row(++line_);
+      record_rows(++line_);
     }
     return p;
   }
@@ -781,7 +780,7 @@ class Parser {
       ++c;
     });
     if (failure) return failure;
-    record_row(line_);
+    record_rows(line_);
     return std::nullopt;
   }
 

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <optional>
 #include <system_error>
 #include <thread>
 
@@ -200,16 +199,16 @@ NormalEquations accumulate(const Grid& g, std::span<const double> x, const Layou
   // where none can be had, one thread does both halves).
   constexpr std::size_t kParallelSamples = std::size_t{1} << 15;
   const std::size_t mid = x.size() / 2;
-  std::optional<std::thread> worker;
+  std::thread worker;
   if (x.size() >= kParallelSamples) {
     try {
-      worker.emplace([&] { part(mid, x.size(), b); });
+      worker = std::thread([&] { part(mid, x.size(), b); });
     } catch (const std::system_error&) {
     }
   }
   part(0, mid, ne);
-  if (worker) {
-    worker->join();
+  if (worker.joinable()) {
+    worker.join();
   } else {
     part(mid, x.size(), b);
   }

@@ -58,8 +58,6 @@ double median(std::vector<double> v) {
   return *mid;
 }
 
-// White-noise std from the median magnitude of a spectrum: |X| of complex Gaussian noise is
-// Rayleigh with median sigma sqrt(ln 2 sum w^2).
 // The noise std from the median line of a spectrum (`floor`): for white noise |X|^2 is
 // exponential with mean sigma^2 sum w^2, whose median is ln 2 times that.
 double noise_from_spectrum(const Spectrum& s, double floor) {
@@ -526,27 +524,23 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
       const Strided a = strided(tw.subspan(0, split), xw.subspan(0, split), fs, f_top, 1u << 12);
       const Strided b = strided(tw.subspan(split), xw.subspan(split), fs, f_top, 1u << 12);
       // Independent fits: the late part on a second thread (inline when none can be had).
-      std::optional<Expected<DecayFitResult>> late_slot;
-      std::optional<Expected<DecayFitResult>> early_slot;
-      {
-        std::optional<std::jthread> helper;
-        try {
-          helper.emplace([&]() noexcept {
-            try {
-              late_slot = fit_free_decay(b.t, b.x, so);
-            } catch (...) {  // no result: no drift check
-            }
-          });
-        } catch (const std::system_error&) {
-          late_slot = fit_free_decay(b.t, b.x, so);
-        }
-        early_slot = fit_free_decay(a.t, a.x, so);
-      }  // the helper joined
-      const Expected<DecayFitResult>& early = *early_slot;
-      const bool both = early && late_slot && *late_slot;
-      if (both && early->covariance_ok && (*late_slot)->covariance_ok && early->converged &&
-          (*late_slot)->converged) {
-        const DecayFitResult& late = **late_slot;
+      std::optional<Expected<DecayFitResult>> late_fit;  // empty if its fit threw: no check
+      std::jthread helper;
+      try {
+        helper = std::jthread([&]() noexcept {
+          try {
+            late_fit = fit_free_decay(b.t, b.x, so);
+          } catch (...) {
+          }
+        });
+      } catch (const std::system_error&) {
+        late_fit = fit_free_decay(b.t, b.x, so);
+      }
+      const Expected<DecayFitResult> early = fit_free_decay(a.t, a.x, so);
+      if (helper.joinable()) helper.join();
+      if (early && late_fit && *late_fit && early->covariance_ok && (*late_fit)->covariance_ok &&
+          early->converged && (*late_fit)->converged) {
+        const DecayFitResult& late = **late_fit;
         const double f1 = damped_frequency_hz(early->mode.natural_frequency_hz, early->mode.damping_ratio);
         const double f2 =
             damped_frequency_hz(late.mode.natural_frequency_hz, late.mode.damping_ratio);
