@@ -85,6 +85,89 @@ TEST(Spectrum, WindowValues) {
   EXPECT_NEAR(window_value(W::kTrailingHann, 8, 11), 0.5 + 0.5 * std::cos(2 * kPi * 0.3), 1e-15);
 }
 
+// The spectrum is |DFT| of the mean-free signal times window_value, on the padded grid (the
+// window is computed by rotation there, checked here against window_value at every length).
+TEST(Spectrum, IsTheDftOfTheWindowedSignal) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (const std::size_t n : {2u, 3u, 7u, 64u, 65u, 1000u, 70001u}) {
+    std::vector<double> x(n);
+    for (double& v : x) v = 3.0 + noise(rng);
+    for (const auto window : {SpectrumOptions::Window::kRectangular, SpectrumOptions::Window::kHann,
+                              SpectrumOptions::Window::kTrailingHann}) {
+      SpectrumOptions o;
+      o.window = window;
+      o.zero_pad_factor = 2;
+      const Spectrum s = amplitude_spectrum(x, 50.0, o);
+      const std::size_t nfft = 2 * (s.magnitude.size() - 1);
+      ASSERT_GE(nfft, 2 * n);
+      double mean = 0.0;
+      for (double v : x) mean += v;
+      mean /= static_cast<double>(n);
+      std::vector<double> xw(n);
+      double energy = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double w = window_value(window, i, n);
+        xw[i] = (x[i] - mean) * w;
+        energy += w * w;
+      }
+      EXPECT_NEAR(s.window_energy, energy, 1e-12 * static_cast<double>(n)) << n;
+      double scale = 0.0;
+      for (double v : xw) scale += std::abs(v);
+      for (const std::size_t k : {std::size_t{0}, std::size_t{1}, nfft / 7, nfft / 3, nfft / 2}) {
+        std::complex<long double> sum = 0.0L;
+        for (std::size_t i = 0; i < n; ++i) {
+          const long double a = -2.0L * std::numbers::pi_v<long double> *
+                                static_cast<long double>((k * i) % nfft) /
+                                static_cast<long double>(nfft);
+          sum +=
+              static_cast<long double>(xw[i]) * std::complex<long double>(std::cos(a), std::sin(a));
+        }
+        EXPECT_NEAR(s.magnitude[k], static_cast<double>(std::abs(sum)), 1e-12 * scale)
+            << n << " " << k;
+        EXPECT_DOUBLE_EQ(s.frequency_hz[k],
+                         50.0 * static_cast<double>(k) / static_cast<double>(nfft));
+      }
+    }
+  }
+}
+
+// Of a noise spectrum's thousands of local maxima, max_peaks = 5 keeps the five with the
+// largest bins (interpolated then, and ordered by the interpolated magnitude).
+TEST(SpectralPeaks, KeepsTheStrongestBins) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<double> x(1 << 13);
+  for (double& v : x) v = noise(rng);
+  const Spectrum s = amplitude_spectrum(x, 1000.0);
+  std::vector<std::size_t> maxima;
+  for (std::size_t k = 1; k + 1 < s.magnitude.size(); ++k) {
+    const double f = s.frequency_hz[k];
+    if (f >= 20.0 && f <= 400.0 && s.magnitude[k] > s.magnitude[k - 1] &&
+        s.magnitude[k] >= s.magnitude[k + 1])
+      maxima.push_back(k);
+  }
+  ASSERT_GT(maxima.size(), 1000u);
+  std::sort(maxima.begin(), maxima.end(),
+            [&s](std::size_t i, std::size_t j) { return s.magnitude[i] > s.magnitude[j]; });
+  const auto peaks = spectral_peaks(s, 20.0, 400.0, 5, 0.0);
+  ASSERT_EQ(peaks.size(), 5u);
+  std::vector<std::size_t> bins;
+  for (std::size_t i = 0; i < peaks.size(); ++i) {
+    bins.push_back(peaks[i].bin);
+    EXPECT_GE(peaks[i].magnitude, s.magnitude[peaks[i].bin]);  // the parabola's top
+    if (i > 0) {
+      EXPECT_LE(peaks[i].magnitude, peaks[i - 1].magnitude);
+    }
+    EXPECT_LE(std::abs(peaks[i].frequency_hz - s.frequency_hz[peaks[i].bin]),
+              0.5 * (s.frequency_hz[1] - s.frequency_hz[0]));
+  }
+  std::sort(bins.begin(), bins.end());
+  std::vector<std::size_t> want(maxima.begin(), maxima.begin() + 5);
+  std::sort(want.begin(), want.end());
+  EXPECT_EQ(bins, want);
+}
+
 // Two sines off the bins: both found, the stronger first, each within a hundredth of an
 // unpadded bin, with its amplitude to within 2 % (Hann: peak = A sum(w) / 2).
 TEST(SpectralPeaks, TwoSinesOffTheBins) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "heap.hpp"
 #include "progress.hpp"
 #include "sdofid/batch.hpp"
 #include "sdofid/plot.hpp"
@@ -85,6 +86,7 @@ bool write_output(const fs::path& path, const std::string& content, const char* 
 }  // namespace
 
 int main(int argc, char** argv) try {
+  sdofid::cli::prepare_heap();
   CLI::App app{
       "sdof-id: identify the natural frequency and damping ratio of a single-degree-"
       "of-freedom oscillator from a free decay, an FRF table or a swept-sine record.",

@@ -19,7 +19,7 @@ namespace {
 // Parameter layout: per mode [ln w_n, ln zeta, a, b], then c0 and (with drift) c1.
 constexpr int kPerMode = 4;
 // Records longer than this are fitted by Ceres on a strided subset, then polished on all samples.
-constexpr std::size_t kDirectFitSamples = 1u << 13;
+constexpr std::size_t kDirectFitSamples = 1u << 12;
 
 struct Layout {
   int modes = 1;
@@ -408,6 +408,10 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
   so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = options.max_iterations;
+  // With bounds, Ceres by default follows every trust-region step with a projected line
+  // search, which costs one more Jacobian a step; the bounds above are far from the optimum
+  // (and the box projection of the step still holds them), so the step is taken as it is.
+  so.max_num_line_search_step_size_iterations = 0;
   so.function_tolerance = options.function_tolerance;
   so.gradient_tolerance = 1e-16;
   so.parameter_tolerance = 1e-14;

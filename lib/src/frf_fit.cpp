@@ -9,6 +9,8 @@
 #include <memory>
 #include <numeric>
 
+#include "median.hpp"
+
 namespace sdofid {
 namespace {
 
@@ -278,13 +280,6 @@ Linear solve_linear(const Data& d, double fn, double z) {
   return out;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return kNan;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 }  // namespace
 
 std::vector<double> coherence_noise_std(std::span<const Complex> response,
@@ -361,7 +356,7 @@ Expected<FrfFitResult> fit_frf(std::span<const double> frequency_hz,
     return make_error(ErrorCode::kInvalidArgument, "fit_frf: the FRF is zero on every line");
   d.scale = largest;
   for (Complex& y : d.y) y /= largest;
-  const double wmed = median(d.weight);
+  const double wmed = detail::median(d.weight);
   for (double& w : d.weight) w /= wmed;
 
   const double f_min = d.f.front(), f_max = d.f.back();
@@ -373,7 +368,7 @@ Expected<FrfFitResult> fit_frf(std::span<const double> frequency_hz,
     // Median line spacing near the start sets the smallest meaningful step in f_n.
     std::vector<double> spacing;
     for (std::size_t j = 1; j < lines; ++j) spacing.push_back(d.f[j] - d.f[j - 1]);
-    const double df = median(spacing);
+    const double df = detail::median(spacing);
     double half_f = std::max(3.0 * 2.0 * z0 * fn0, 3.0 * df);
     double lz_lo = std::log(z0 / 30.0), lz_hi = std::log(z0 * 10.0);
     double best_rss = solve_linear(d, fn0, z0).rss;

@@ -11,6 +11,7 @@
 #include <system_error>
 #include <thread>
 
+#include "median.hpp"
 #include "sdofid/fit.hpp"
 #include "sdofid/identify.hpp"
 #include "sdofid/log_decrement.hpp"
@@ -49,13 +50,6 @@ LineFit fit_line(std::span<const double> t, std::span<const double> y) {
   l.b = sxx > 0.0 ? sxy / sxx : 0.0;
   l.a = ym - l.b * tm;
   return l;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 // The noise std from the median line of a spectrum (`floor`): for white noise |X|^2 is
@@ -221,7 +215,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   const double f_search_lo = opt.band ? opt.band->low_hz : 1.5 / seg_duration;
   const double f_search_hi = opt.band ? std::min(opt.band->high_hz, fs / 2) : fs / 2;
   const std::vector<SpectralPeak> speaks = spectral_peaks(spec, f_search_lo, f_search_hi, 60, 0.01);
-  const double spec_floor = median(spec.magnitude);
+  const double spec_floor = detail::median(spec.magnitude);
   const double sigma = noise_from_spectrum(spec, spec_floor);
   double f_dom = speaks.empty() ? kNaN : speaks.front().frequency_hz;
   // A dominant "peak" barely above the noise floor is no resonance.
@@ -429,6 +423,82 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     Expected<DecayFitResult> second = fit_free_decay(tw, xw, fo);
     if (second && second->r_squared > fit->r_squared) fit = std::move(second);
   }
+  // 10 (started here). Does the frequency drift with amplitude? Fit the early (large) and the
+  //     late (small) part of the window separately and compare their damped periods. This runs
+  //     on a helper thread for the fit as it stands, while the residual is searched for weaker
+  //     modes below; in the rare case that one is added, it runs again for the final fit.
+  const auto drift_warning = [&tw, &xw, fs](
+                                 const DecayFitResult& f,
+                                 const DecayFitOptions& fit_options) -> std::optional<std::string> {
+    const double fd_fit = damped_frequency_hz(f.mode.natural_frequency_hz, f.mode.damping_ratio);
+    const double cycles = fd_fit * (tw.back() - tw.front());
+    if (!(f.mode.damping_ratio < 0.3 && cycles >= 4.0)) return std::nullopt;
+    const double alpha = f.mode.damping_ratio * kTwoPi * f.mode.natural_frequency_hz;
+    const double t_split = std::min(tw.front() + 0.5 * (tw.back() - tw.front()),
+                                    tw.front() + std::log(1.0 / 0.35) / alpha);
+    const auto split =
+        static_cast<std::size_t>(std::lower_bound(tw.begin(), tw.end(), t_split) - tw.begin());
+    DecayFitOptions so = fit_options;
+    so.function_tolerance = 1e-10;  // started at the whole window's optimum: a few steps do
+    so.initial = {f.mode.natural_frequency_hz, f.mode.damping_ratio};
+    so.extra_modes.clear();
+    for (const auto& m : f.extra_modes)
+      so.extra_modes.push_back({m.natural_frequency_hz, m.damping_ratio});
+    const double min_cycles = 1.5;
+    if (fd_fit * (tw[split] - tw.front()) >= min_cycles &&
+        fd_fit * (tw.back() - tw[split]) >= min_cycles) {
+      double f_top = f.mode.natural_frequency_hz;
+      for (const auto& m : f.extra_modes) f_top = std::max(f_top, m.natural_frequency_hz);
+      const Strided a = strided(tw.subspan(0, split), xw.subspan(0, split), fs, f_top, 1u << 12);
+      const Strided b = strided(tw.subspan(split), xw.subspan(split), fs, f_top, 1u << 12);
+      // Independent fits: the late part on a second thread (inline when none can be had).
+      std::optional<Expected<DecayFitResult>> late_fit;  // empty if its fit threw: no check
+      std::jthread helper;
+      try {
+        helper = std::jthread([&]() noexcept {
+          try {
+            late_fit = fit_free_decay(b.t, b.x, so);
+          } catch (...) {
+          }
+        });
+      } catch (const std::system_error&) {
+        late_fit = fit_free_decay(b.t, b.x, so);
+      }
+      const Expected<DecayFitResult> early = fit_free_decay(a.t, a.x, so);
+      if (helper.joinable()) helper.join();
+      if (early && late_fit && *late_fit && early->covariance_ok && (*late_fit)->covariance_ok &&
+          early->converged && (*late_fit)->converged) {
+        const DecayFitResult& late = **late_fit;
+        const double f1 =
+            damped_frequency_hz(early->mode.natural_frequency_hz, early->mode.damping_ratio);
+        const double f2 =
+            damped_frequency_hz(late.mode.natural_frequency_hz, late.mode.damping_ratio);
+        const double se =
+            std::hypot(early->mode.natural_frequency_hz_std, late.mode.natural_frequency_hz_std);
+        if (f1 > 0 && f2 > 0 && std::abs(f2 - f1) > 0.02 * f1 && std::abs(f2 - f1) > 4.0 * se) {
+          return "the frequency drifts with amplitude: the period " +
+                 std::string(f2 > f1 ? "shortens" : "lengthens") + " from " +
+                 fmt("%.4g", 1.0 / f1) + " s to " + fmt("%.4g", 1.0 / f2) +
+                 " s as the oscillation decays (amplitude-dependent stiffness); "
+                 "f_n is an average over the window";
+        }
+      }
+    }
+    return std::nullopt;
+  };
+  std::optional<std::string> drift_message;
+  std::jthread drift_thread;
+  try {
+    drift_thread = std::jthread([&drift_message, &drift_warning, f0 = *fit, fo0 = fo]() noexcept {
+      try {
+        drift_message = drift_warning(f0, fo0);
+      } catch (...) {  // no memory for the check: no warning
+      }
+    });
+  } catch (const std::system_error&) {
+    drift_message = drift_warning(*fit, fo);
+  }
+  const std::size_t modes_before_residual_check = fo.extra_modes.size();
   // A weaker mode the first look missed shows in the residual's spectrum: add it while it
   //    explains significantly more (F ratio of the extra four parameters) and refit.
   // Not for a visibly nonlinear record: its residual holds distortion, not modes.
@@ -442,7 +512,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     const Spectrum rs = amplitude_spectrum(res, fs, decay_spectrum_options());
     const auto rp = spectral_peaks(rs, 3.0 / (tw[rn - 1] - tw.front()), fs / 2, 60, 0.0);
     const double fm = fit->mode.natural_frequency_hz;
-    const double rfloor = median(rs.magnitude);
+    const double rfloor = detail::median(rs.magnitude);
     const SpectralPeak* cand = nullptr;
     for (const auto& p : rp) {
       const double ratio = p.frequency_hz / fm;
@@ -469,6 +539,8 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     fo = fo2;
     fit = std::move(more);
   }
+  if (drift_thread.joinable()) drift_thread.join();
+  if (fo.extra_modes.size() != modes_before_residual_check) drift_message = drift_warning(*fit, fo);
   extra = fo.extra_modes;
   const DecayFitResult& f = *fit;
 
@@ -504,58 +576,8 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
                           fmt("%.1f", 100 * decay_ratio) + " %): the damping estimate is weak");
   }
 
-  // 10. Does the frequency drift with amplitude? Fit the early (large) and the late (small)
-  //     part of the window separately and compare their damped periods.
-  if (f.mode.damping_ratio < 0.3 && cycles >= 4.0) {
-    const double alpha = f.mode.damping_ratio * kTwoPi * f.mode.natural_frequency_hz;
-    const double t_split = std::min(tw.front() + 0.5 * (tw.back() - tw.front()),
-                                    tw.front() + std::log(1.0 / 0.35) / alpha);
-    const auto split = static_cast<std::size_t>(
-        std::lower_bound(tw.begin(), tw.end(), t_split) - tw.begin());
-    DecayFitOptions so = fo;
-    so.function_tolerance = 1e-10;  // started at the whole window's optimum: a few steps do
-    so.initial = {f.mode.natural_frequency_hz, f.mode.damping_ratio};
-    so.extra_modes.clear();
-    for (const auto& m : f.extra_modes) so.extra_modes.push_back({m.natural_frequency_hz, m.damping_ratio});
-    const double min_cycles = 1.5;
-    if (fd_fit * (tw[split] - tw.front()) >= min_cycles && fd_fit * (tw.back() - tw[split]) >= min_cycles) {
-      double f_top = f.mode.natural_frequency_hz;
-      for (const auto& m : f.extra_modes) f_top = std::max(f_top, m.natural_frequency_hz);
-      const Strided a = strided(tw.subspan(0, split), xw.subspan(0, split), fs, f_top, 1u << 12);
-      const Strided b = strided(tw.subspan(split), xw.subspan(split), fs, f_top, 1u << 12);
-      // Independent fits: the late part on a second thread (inline when none can be had).
-      std::optional<Expected<DecayFitResult>> late_fit;  // empty if its fit threw: no check
-      std::jthread helper;
-      try {
-        helper = std::jthread([&]() noexcept {
-          try {
-            late_fit = fit_free_decay(b.t, b.x, so);
-          } catch (...) {
-          }
-        });
-      } catch (const std::system_error&) {
-        late_fit = fit_free_decay(b.t, b.x, so);
-      }
-      const Expected<DecayFitResult> early = fit_free_decay(a.t, a.x, so);
-      if (helper.joinable()) helper.join();
-      if (early && late_fit && *late_fit && early->covariance_ok && (*late_fit)->covariance_ok &&
-          early->converged && (*late_fit)->converged) {
-        const DecayFitResult& late = **late_fit;
-        const double f1 = damped_frequency_hz(early->mode.natural_frequency_hz, early->mode.damping_ratio);
-        const double f2 =
-            damped_frequency_hz(late.mode.natural_frequency_hz, late.mode.damping_ratio);
-        const double se =
-            std::hypot(early->mode.natural_frequency_hz_std, late.mode.natural_frequency_hz_std);
-        if (f1 > 0 && f2 > 0 && std::abs(f2 - f1) > 0.02 * f1 && std::abs(f2 - f1) > 4.0 * se) {
-          id.warnings.push_back("the frequency drifts with amplitude: the period " +
-                                std::string(f2 > f1 ? "shortens" : "lengthens") + " from " +
-                                fmt("%.4g", 1.0 / f1) + " s to " + fmt("%.4g", 1.0 / f2) +
-                                " s as the oscillation decays (amplitude-dependent stiffness); "
-                                "f_n is an average over the window");
-        }
-      }
-    }
-  }
+  // 10. (started in section 8)
+  if (drift_message) id.warnings.push_back(std::move(*drift_message));
 
   // 11. Estimates.
   Estimate fit_est = estimate_from_fit(f);

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "median.hpp"
 #include "sdofid/frf_fit.hpp"
 #include "sdofid/half_power.hpp"
 #include "sdofid/identify.hpp"
@@ -42,13 +43,6 @@ std::string num(double v, int digits = 6) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return kNaN;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 // A local maximum of |H| and its topographic prominence over [first, last).
@@ -103,7 +97,7 @@ double noise_std(const FrfRecord& frf, const std::vector<double>& mag, std::size
       e.push_back(std::abs(mag[j] - 0.5 * (mag[j - 1] + mag[j + 1])));
     }
   }
-  const double m = median(std::move(e));
+  const double m = detail::median(e);
   return frf.has_phase ? m / (1.1774 * std::sqrt(1.5)) : m / (0.6745 * std::sqrt(1.5));
 }
 

@@ -36,8 +36,18 @@ Spectrum amplitude_spectrum(std::span<const double> x, double fs, const Spectrum
   double mean = 0.0;
   for (double v : x) mean += v;
   mean /= static_cast<double>(n);
+  // window_value's cosine by rotation, re-seeded every 64 samples: a cos call per sample would
+  // cost more than the FFT.
+  const double theta = n > 1 ? kTwoPi / static_cast<double>(n - 1) : 0.0;
+  const std::complex<double> step = std::polar(1.0, theta);
+  std::complex<double> rot;
   for (std::size_t i = 0; i < n; ++i) {
-    const double w = window_value(options.window, i, n);
+    rot = i % 64 == 0 ? std::polar(1.0, theta * static_cast<double>(i)) : rot * step;
+    double w = 1.0;
+    if (options.window == SpectrumOptions::Window::kHann ||
+        (options.window == SpectrumOptions::Window::kTrailingHann && 2 * i > n - 1)) {
+      w = 0.5 - 0.5 * rot.real();  // trailing half: 0.5 + 0.5 cos(2 pi (u - 1/2))
+    }
     s.window_energy += w * w;
     in[i] = (x[i] - mean) * w;
   }
@@ -60,43 +70,52 @@ std::vector<SpectralPeak> spectral_peaks(const Spectrum& s, double low_hz, doubl
   const std::size_t n = s.magnitude.size();
   if (n < 3) return peaks;
   const double df = s.frequency_hz[1] - s.frequency_hz[0];
+  // The bins in [low_hz, high_hz], interior ones only (frequency_hz ascends).
+  const auto& f = s.frequency_hz;
+  const auto first =
+      static_cast<std::size_t>(std::lower_bound(f.begin(), f.end(), low_hz) - f.begin());
+  const auto last =
+      static_cast<std::size_t>(std::upper_bound(f.begin(), f.end(), high_hz) - f.begin());
+  const std::size_t k_lo = std::max<std::size_t>(first, 1),
+                    k_hi = std::min(last, n - 1);  // [k_lo, k_hi)
+  const double* m = s.magnitude.data();
   // The strongest bin in range first, so that only maxima above min_ratio of it are kept
   // (a noisy spectrum has a local maximum every few bins).
   double strongest = 0.0;
-  for (std::size_t k = 1; k + 1 < n; ++k) {
-    const double f = s.frequency_hz[k];
-    if (f >= low_hz && f <= high_hz) strongest = std::max(strongest, s.magnitude[k]);
-  }
+  for (std::size_t k = k_lo; k < k_hi; ++k) strongest = std::max(strongest, m[k]);
   const double keep = strongest * min_ratio;
-  for (std::size_t k = 1; k + 1 < n; ++k) {
-    const double f = s.frequency_hz[k];
-    if (f < low_hz || f > high_hz) continue;
-    const double m = s.magnitude[k];
-    if (m < keep || !(m > s.magnitude[k - 1] && m >= s.magnitude[k + 1])) continue;
+  // The strongest local maxima by bin magnitude first, then only those are interpolated (a
+  // noise spectrum has a maximum every few bins: n / 3 logarithms otherwise).
+  std::vector<std::size_t> maxima;
+  for (std::size_t k = k_lo; k < k_hi; ++k) {
+    if (m[k] >= keep && m[k] > m[k - 1] && m[k] >= m[k + 1]) maxima.push_back(k);
+  }
+  if (maxima.size() > max_peaks) {
+    const auto by_bin = [&s](std::size_t i, std::size_t j) {
+      return s.magnitude[i] > s.magnitude[j] || (s.magnitude[i] == s.magnitude[j] && i < j);
+    };
+    std::nth_element(maxima.begin(), maxima.begin() + static_cast<std::ptrdiff_t>(max_peaks),
+                     maxima.end(), by_bin);
+    maxima.resize(max_peaks);
+  }
+  peaks.reserve(maxima.size());
+  for (const std::size_t k : maxima) {
     // Parabola through the log magnitudes of three bins (exact for a Gaussian main lobe).
     const double a = std::log(std::max(s.magnitude[k - 1], 1e-300));
-    const double b = std::log(std::max(m, 1e-300));
+    const double b = std::log(std::max(s.magnitude[k], 1e-300));
     const double c = std::log(std::max(s.magnitude[k + 1], 1e-300));
     const double den = a - 2.0 * b + c;
     double off = den < 0.0 ? 0.5 * (a - c) / den : 0.0;
     off = std::clamp(off, -0.5, 0.5);
-    peaks.push_back({f + off * df, std::exp(b - 0.25 * (a - c) * off), k});
+    peaks.push_back({s.frequency_hz[k] + off * df, std::exp(b - 0.25 * (a - c) * off), k});
   }
-  const auto stronger = [](const SpectralPeak& p, const SpectralPeak& q) {
-    return p.magnitude > q.magnitude;
-  };
-  if (peaks.size() > max_peaks) {
-    std::partial_sort(peaks.begin(), peaks.begin() + static_cast<std::ptrdiff_t>(max_peaks),
-                      peaks.end(), stronger);
-    peaks.resize(max_peaks);
-  } else {
-    std::sort(peaks.begin(), peaks.end(), stronger);
-  }
+  std::sort(peaks.begin(), peaks.end(), [](const SpectralPeak& p, const SpectralPeak& q) {
+    return p.magnitude > q.magnitude || (p.magnitude == q.magnitude && p.bin < q.bin);
+  });
   if (!peaks.empty()) {
     const double floor = peaks.front().magnitude * min_ratio;
     std::erase_if(peaks, [floor](const SpectralPeak& p) { return p.magnitude < floor; });
   }
-  if (peaks.size() > max_peaks) peaks.resize(max_peaks);
   return peaks;
 }
 

@@ -20,6 +20,7 @@
 #include <utility>
 
 #include "fft.hpp"
+#include "median.hpp"
 
 namespace sdofid {
 
@@ -119,13 +120,6 @@ std::vector<double> local_coherence(const std::vector<cplx>& x, const std::vecto
     out.push_back(std::clamp(1.0 - rss / syy * nn / (nn - 2.0), 0.0, 1.0));
   }
   return out;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return kNaN;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 }  // namespace
@@ -281,8 +275,8 @@ Expected<FrfEstimate> estimate_frf(std::span<const double> input, std::span<cons
     if (std::abs(h1_at(k)) > std::abs(h1_at(kpeak))) kpeak = k;
   }
   if (floor_x.size() >= 8) {
-    est.input_noise_ratio = median(floor_x) / sxx_c[kpeak];
-    est.output_noise_ratio = median(floor_y) / syy_c[kpeak];
+    est.input_noise_ratio = detail::median(floor_x) / sxx_c[kpeak];
+    est.output_noise_ratio = detail::median(floor_y) / syy_c[kpeak];
   }
   const bool identical = one_block && m_h == 0;  // H1 = H2 = Y / X
   switch (options.estimator) {

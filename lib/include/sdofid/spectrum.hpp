@@ -40,8 +40,9 @@ struct SpectralPeak {
   std::size_t bin = 0;
 };
 
-/// Local maxima of `s` within [low_hz, high_hz], strongest first, at most `max_peaks`,
-/// each at least `min_ratio` times the strongest.
+/// Local maxima of `s` within [low_hz, high_hz]: the `max_peaks` strongest by bin magnitude,
+/// each located by interpolation, strongest (interpolated magnitude) first, each at least
+/// `min_ratio` times the strongest.
 [[nodiscard]] std::vector<SpectralPeak> spectral_peaks(const Spectrum& s, double low_hz,
                                                        double high_hz, std::size_t max_peaks = 8,
                                                        double min_ratio = 0.01);
