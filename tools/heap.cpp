@@ -10,7 +10,7 @@
 namespace sdofid::cli {
 
 void prepare_heap() noexcept {
-#if defined(__GLIBC__) && defined(__linux__)
+#if defined(__GLIBC__) && defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
   constexpr std::size_t kMiB = std::size_t{1} << 20;
   constexpr std::size_t kHugePage = 2 * kMiB;
   constexpr std::size_t kReserve = 64 * kMiB;
@@ -19,16 +19,19 @@ void prepare_heap() noexcept {
   mallopt(M_TRIM_THRESHOLD, static_cast<int>(1024 * kMiB));
   mallopt(M_TOP_PAD, static_cast<int>(kReserve));
   mallopt(M_ARENA_MAX, 1);
-  // Grow the heap by the reserve now (address space only: nothing is touched but the block's
-  // header), then mark it for huge pages.
-  void* block = std::malloc(kMiB);
-  if (block == nullptr) return;
-  const auto begin = reinterpret_cast<std::uintptr_t>(block);
+  // Grow the heap by the reserve now (address space only: nothing is touched but a block
+  // header), then mark it for huge pages from where the block began (the heap's free top).
+  void* const before = sbrk(0);
+  void* volatile block = std::malloc(kMiB);  // volatile: the pair must not be optimised away
+  const auto begin = reinterpret_cast<std::uintptr_t>(static_cast<void*>(block));
   std::free(block);
-  void* top = sbrk(0);
-  if (top == reinterpret_cast<void*>(-1)) return;
+  void* const after = sbrk(0);
+  if (before == reinterpret_cast<void*>(-1) || after == reinterpret_cast<void*>(-1)) return;
+  const auto end = reinterpret_cast<std::uintptr_t>(after);
+  // The heap did not grow (no brk heap, or no reserve needed): nothing to mark.
+  if (!(end > reinterpret_cast<std::uintptr_t>(before) && begin < end)) return;
   const std::uintptr_t from = (begin + kHugePage - 1) & ~(kHugePage - 1);
-  const std::uintptr_t to = reinterpret_cast<std::uintptr_t>(top) & ~(kHugePage - 1);
+  const std::uintptr_t to = end & ~(kHugePage - 1);
   if (to > from) madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE);
 #endif
 }
