@@ -67,7 +67,7 @@ struct DecayFitResult {
 /// amplitudes as nuisance parameters, started by a linear least-squares solve for the amplitudes.
 /// Standard errors come from ceres::Covariance scaled by the residual variance RSS / (N - p),
 /// computed on the problem compressed to its P x P normal equations (the same (J^T J)^+).
-/// Records of more than 2^13 samples: Ceres fits an evenly strided subset (at least 4 samples
+/// Records of more than 2^12 samples: Ceres fits an evenly strided subset (at least 4 samples
 /// a period), then Gauss-Newton passes over every sample (streamed, no Jacobian stored) polish
 /// the estimate until the remaining step is below 0.01 standard error. On uniformly spaced
 /// times (within 1 % of a sample interval) the basis is evaluated by complex recurrence.
