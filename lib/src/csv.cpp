@@ -673,8 +673,8 @@ class Parser {
     return q + 1;
   }
 
-  // As many rows from p as short_pair and fast_row take and the columns have room for; returns the
-  // end of the last one (p when the first is not for the fast path).
+  // As many rows from p as short_pair and fast_row take and the columns have room for;
+  // returns the end of the last one (p when the first is not for the fast path).
   template <bool kBlankSeparated, bool kDecimalComma>
   const char* fast_rows(const char* p, const char* end) {
     if constexpr (!kBlankSeparated) {

@@ -58,6 +58,24 @@ double noise_from_spectrum(const Spectrum& s, double floor) {
   return floor / std::sqrt(std::log(2.0) * s.window_energy);
 }
 
+// Runs `work` on a thread of its own (the returned jthread joins when destroyed), or here and
+// now when no thread can be had. On the thread, an exception (no memory) ends `work` quietly:
+// whatever it was to set stays unset.
+template <class Work>
+std::jthread start_beside(Work work) {
+  try {
+    return std::jthread([work]() mutable noexcept {
+      try {
+        work();
+      } catch (...) {
+      }
+    });
+  } catch (const std::system_error&) {
+    work();
+    return {};
+  }
+}
+
 SpectrumOptions decay_spectrum_options() {
   SpectrumOptions o;
   o.window = SpectrumOptions::Window::kTrailingHann;
@@ -445,59 +463,42 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     for (const auto& m : f.extra_modes)
       so.extra_modes.push_back({m.natural_frequency_hz, m.damping_ratio});
     const double min_cycles = 1.5;
-    if (fd_fit * (tw[split] - tw.front()) >= min_cycles &&
-        fd_fit * (tw.back() - tw[split]) >= min_cycles) {
-      double f_top = f.mode.natural_frequency_hz;
-      for (const auto& m : f.extra_modes) f_top = std::max(f_top, m.natural_frequency_hz);
-      const Strided a = strided(tw.subspan(0, split), xw.subspan(0, split), fs, f_top, 1u << 12);
-      const Strided b = strided(tw.subspan(split), xw.subspan(split), fs, f_top, 1u << 12);
-      // Independent fits: the late part on a second thread (inline when none can be had).
-      std::optional<Expected<DecayFitResult>> late_fit;  // empty if its fit threw: no check
-      std::jthread helper;
-      try {
-        helper = std::jthread([&]() noexcept {
-          try {
-            late_fit = fit_free_decay(b.t, b.x, so);
-          } catch (...) {
-          }
-        });
-      } catch (const std::system_error&) {
-        late_fit = fit_free_decay(b.t, b.x, so);
-      }
-      const Expected<DecayFitResult> early = fit_free_decay(a.t, a.x, so);
-      if (helper.joinable()) helper.join();
-      if (early && late_fit && *late_fit && early->covariance_ok && (*late_fit)->covariance_ok &&
-          early->converged && (*late_fit)->converged) {
-        const DecayFitResult& late = **late_fit;
-        const double f1 =
-            damped_frequency_hz(early->mode.natural_frequency_hz, early->mode.damping_ratio);
-        const double f2 =
-            damped_frequency_hz(late.mode.natural_frequency_hz, late.mode.damping_ratio);
-        const double se =
-            std::hypot(early->mode.natural_frequency_hz_std, late.mode.natural_frequency_hz_std);
-        if (f1 > 0 && f2 > 0 && std::abs(f2 - f1) > 0.02 * f1 && std::abs(f2 - f1) > 4.0 * se) {
-          return "the frequency drifts with amplitude: the period " +
-                 std::string(f2 > f1 ? "shortens" : "lengthens") + " from " +
-                 fmt("%.4g", 1.0 / f1) + " s to " + fmt("%.4g", 1.0 / f2) +
-                 " s as the oscillation decays (amplitude-dependent stiffness); "
-                 "f_n is an average over the window";
-        }
-      }
+    if (!(fd_fit * (tw[split] - tw.front()) >= min_cycles &&
+          fd_fit * (tw.back() - tw[split]) >= min_cycles)) {
+      return std::nullopt;
+    }
+    double f_top = f.mode.natural_frequency_hz;
+    for (const auto& m : f.extra_modes) f_top = std::max(f_top, m.natural_frequency_hz);
+    const Strided a = strided(tw.subspan(0, split), xw.subspan(0, split), fs, f_top, 1u << 12);
+    const Strided b = strided(tw.subspan(split), xw.subspan(split), fs, f_top, 1u << 12);
+    // Independent fits: the late part beside the early one.
+    std::optional<Expected<DecayFitResult>> late_fit;  // empty if its fit threw: no check
+    std::jthread helper = start_beside([&] { late_fit = fit_free_decay(b.t, b.x, so); });
+    const Expected<DecayFitResult> early = fit_free_decay(a.t, a.x, so);
+    if (helper.joinable()) helper.join();
+    if (!(early && late_fit && *late_fit && early->covariance_ok && (*late_fit)->covariance_ok &&
+          early->converged && (*late_fit)->converged)) {
+      return std::nullopt;
+    }
+    const DecayFitResult& late = **late_fit;
+    const double f1 =
+        damped_frequency_hz(early->mode.natural_frequency_hz, early->mode.damping_ratio);
+    const double f2 = damped_frequency_hz(late.mode.natural_frequency_hz, late.mode.damping_ratio);
+    const double se =
+        std::hypot(early->mode.natural_frequency_hz_std, late.mode.natural_frequency_hz_std);
+    if (f1 > 0 && f2 > 0 && std::abs(f2 - f1) > 0.02 * f1 && std::abs(f2 - f1) > 4.0 * se) {
+      return "the frequency drifts with amplitude: the period " +
+             std::string(f2 > f1 ? "shortens" : "lengthens") + " from " + fmt("%.4g", 1.0 / f1) +
+             " s to " + fmt("%.4g", 1.0 / f2) +
+             " s as the oscillation decays (amplitude-dependent stiffness); "
+             "f_n is an average over the window";
     }
     return std::nullopt;
   };
   std::optional<std::string> drift_message;
-  std::jthread drift_thread;
-  try {
-    drift_thread = std::jthread([&drift_message, &drift_warning, f0 = *fit, fo0 = fo]() noexcept {
-      try {
-        drift_message = drift_warning(f0, fo0);
-      } catch (...) {  // no memory for the check: no warning
-      }
-    });
-  } catch (const std::system_error&) {
-    drift_message = drift_warning(*fit, fo);
-  }
+  std::jthread drift_thread = start_beside([&drift_message, &drift_warning, f0 = *fit, fo0 = fo] {
+    drift_message = drift_warning(f0, fo0);
+  });
   const std::size_t modes_before_residual_check = fo.extra_modes.size();
   // A weaker mode the first look missed shows in the residual's spectrum: add it while it
   //    explains significantly more (F ratio of the extra four parameters) and refit.
