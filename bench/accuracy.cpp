@@ -522,11 +522,12 @@ Stats compute_stats(const Point& p, const std::vector<Realisation>& reps, const 
       cf2 += ef * ef;
       cz2 += ez * ez;
     }
-    if (has_fn && std::isfinite(e->fn_std) && e->fn_std > 0) {
+    // An infinite std (the record bounds the parameter on one side only) is reported and covers.
+    if (has_fn && e->fn_std > 0) {
       ++s.n_cov_fn;
       in_fn += std::abs(ef) <= kZ95 * e->fn_std;
     }
-    if (has_zeta && std::isfinite(e->zeta_std) && e->zeta_std > 0) {
+    if (has_zeta && e->zeta_std > 0) {
       ++s.n_cov_z;
       in_z += std::abs(ez) <= kZ95 * e->zeta_std;
     }
@@ -1075,7 +1076,9 @@ int main(int argc, char** argv) {
       "zeta; the outlier rate counts both. Bias, RMSE and R are over the non-failed "
       "realisations, outliers included (a single gross error dominates R: the columns \"without "
       "outliers\" give R over the rest). Coverage: share of the realisations with a reported std "
-      "in which |error| <= 1.96 std (only for estimators that report a std). The CRLB columns are "
+      "in which |error| <= 1.96 std (only for estimators that report a std; an infinite std, "
+      "which identify_free_decay reports where the record bounds zeta only from below, covers). "
+      "The CRLB columns are "
       "the bound's relative std in %. \"recommended\" is Identification::recommended, whichever "
       "estimator that was. bench/accuracy.csv has the absolute bias and RMSE of every row. "
       "\"CPU ms\": mean CPU time of one identification on its worker thread (the decay fit's "

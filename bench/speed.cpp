@@ -674,6 +674,45 @@ int main(int argc, char** argv) {
   }
   md += "### Targets\n\n" +
         (tt.empty() ? std::string("(too few sizes for the targets)\n") : tt.str()) + "\n";
+  // Marginal cost per sample between successive sizes: constant if the pipeline is O(N), whatever
+  // fixed cost the smallest sizes carry.
+  {
+    std::string lines;
+    for (const char* name : {"common", "hard"}) {
+      std::vector<const Row*> rs;
+      for (const Row& r : rows)
+        if (r.c.name == name && r.c.samples >= 100000 && std::isfinite(r.sdof.wall_s))
+          rs.push_back(&r);
+      if (rs.size() < 3) continue;
+      std::sort(rs.begin(), rs.end(),
+                [](const Row* x, const Row* y) { return x->c.samples < y->c.samples; });
+      std::string list;
+      double lo = INFINITY, hi = 0;
+      for (std::size_t i = 1; i < rs.size(); ++i) {
+        const double ns = 1e9 * (rs[i]->sdof.wall_s - rs[i - 1]->sdof.wall_s) /
+                          double(rs[i]->c.samples - rs[i - 1]->c.samples);
+        list += fmt("%s%.0f", i > 1 ? ", " : "", ns);
+        lo = std::min(lo, ns);
+        hi = std::max(hi, ns);
+      }
+      const double first = 1e9 * (rs[1]->sdof.wall_s - rs[0]->sdof.wall_s) /
+                           double(rs[1]->c.samples - rs[0]->c.samples);
+      const double fixed_ms = 1e3 * rs[0]->sdof.wall_s - 1e-6 * first * double(rs[0]->c.samples);
+      lines += fmt("- %s: %s ns (max / min %.2f x); fixed cost at %s: %.0f ms of the %.0f ms\n",
+                   name, list.c_str(), lo > 0 ? hi / lo : NAN, human_n(rs[0]->c.samples).c_str(),
+                   fixed_ms, 1e3 * rs[0]->sdof.wall_s);
+    }
+    if (!lines.empty()) {
+      md +=
+          "Marginal time per sample, (t(N2) - t(N1)) / (N2 - N1) between successive sizes from "
+          "100 k up (wall time): a constant marginal cost means an O(N) pipeline; a falling time "
+          "per sample at small N is a fixed cost (t at the smallest N less that many samples at "
+          "the first marginal cost: process start, see above, and the one-off work of an "
+          "identification that does not grow with N: spectra of at most 2^16 samples, FFT "
+          "plans, the fit's start search and its subset fit).\n\n" +
+          lines + "\n";
+    }
+  }
   if (!a.large) md += "The 2*10^7-sample size (440 MB) was not run (bench_speed --large).\n\n";
 
   // ---- Plot: time per sample against N.

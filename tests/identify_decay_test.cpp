@@ -183,6 +183,79 @@ TEST(IdentifyDecay, ReportedStandardErrorsCoverTheTruth) {
   EXPECT_GE(inside_z, 88);
 }
 
+double number_of(const Estimate& e, const std::string& name) {
+  for (const auto& [k, v] : e.numbers)
+    if (k == name) return v;
+  return std::nan("");
+}
+
+// Over-damped (zeta = 1.5) at 20 samples per natural period and 20 dB: the fast exponential
+// (time constant 1.2 samples) hardly shows, the bound on zeta is 90 % of it, and the fit often
+// slides out along the ridge on which only the slow decay rate is fixed (zeta 6 +- 0.8 by the
+// curvature, the truth 1.5), or takes the slow exponential for the offset (f_n 0.05 Hz, zeta
+// 40). The profile-likelihood interval and the offset check must widen the std to cover it:
+// of 60, 37 (zeta) and 31 (f_n) are covered by the curvature's std alone; at least 53 and 50.
+TEST(IdentifyDecay, UnresolvedOverDampingGetsAnHonestStd) {
+  int inside_z = 0, inside_f = 0, open = 0, identified = 0;
+  const int runs = 60;
+  for (int k = 0; k < runs; ++k) {
+    DecaySimulation sim;
+    sim.natural_frequency_hz = 10.0;
+    sim.damping_ratio = 1.5;
+    sim.sample_rate_hz = 200;
+    sim.samples = 67;  // 8 time constants of the slow exponential
+    sim.noise_std = 0.1;
+    sim.seed = 1000 + k;
+    auto id = identify_free_decay(simulate_free_decay(sim), 0);
+    if (!id) continue;
+    ++identified;
+    const Estimate& e = id->recommended;
+    inside_z += std::abs(e.damping_ratio - 1.5) <= 1.96 * e.damping_ratio_std;
+    inside_f += std::abs(e.natural_frequency_hz - 10.0) <= 1.96 * e.natural_frequency_hz_std;
+    if (std::isinf(e.damping_ratio_std)) {
+      ++open;
+      EXPECT_TRUE(std::isinf(e.natural_frequency_hz_std));
+      ASSERT_FALSE(id->warnings.empty());
+      const std::string& w = id->warnings.front();
+      const bool ridge = w.find("bounds zeta only from below") != std::string::npos;
+      const bool offset = w.find("cannot be told from the offset") != std::string::npos;
+      EXPECT_TRUE(ridge || offset) << w;
+      if (ridge) {
+        EXPECT_TRUE(std::isinf(number_of(e, "zeta_95_high")));
+        EXPECT_LT(number_of(e, "zeta_95_low"), e.damping_ratio);
+      }
+    }
+  }
+  EXPECT_EQ(identified, runs);
+  EXPECT_GE(inside_z, 53);
+  EXPECT_GE(inside_f, 50);
+  EXPECT_GE(open, 20);  // most realisations: the record does not bound zeta from above
+}
+
+// Where the record does determine zeta (the same oscillator at 45 dB, 1500 samples at 50 per
+// period), the profile interval agrees with the curvature's +-1.96 std and nothing is widened.
+TEST(IdentifyDecay, ProfileIntervalAgreesWithTheCurvatureWhenZetaIsDetermined) {
+  DecaySimulation sim;
+  sim.natural_frequency_hz = 10.0;
+  sim.damping_ratio = 1.5;
+  sim.sample_rate_hz = 500;
+  sim.samples = 1500;
+  sim.noise_std = 0.005;
+  sim.seed = 5;
+  auto id = identify_free_decay(simulate_free_decay(sim), 0);
+  ASSERT_TRUE(id);
+  const Estimate& e = id->recommended;
+  EXPECT_TRUE(id->warnings.empty()) << id->warnings.front();
+  const double half = 1.96 * e.damping_ratio_std;
+  ASSERT_TRUE(std::isfinite(half) && half > 0);
+  EXPECT_NEAR(e.damping_ratio - number_of(e, "zeta_95_low"), half, 0.3 * half);
+  EXPECT_NEAR(number_of(e, "zeta_95_high") - e.damping_ratio, half, 0.3 * half);
+  EXPECT_NEAR(e.damping_ratio, 1.5, 4 * e.damping_ratio_std);
+  // The decay rate the record fixes best: the slow exponential's w_n (zeta - sqrt(zeta^2 - 1)).
+  EXPECT_NEAR(number_of(e, "decay_rate_per_s"), kTwoPi * 10.0 * (1.5 - std::sqrt(1.25)),
+              0.02 * 24.0);
+}
+
 TEST(IdentifyDecay, MassGivesStiffnessAndDamping) {
   DecaySimulation sim;
   sim.natural_frequency_hz = 5.0;

@@ -88,7 +88,8 @@ BatchItem run_one(const std::filesystem::path& path, const FileOptions& options,
 }
 
 std::string fmt(const char* f, double v) {
-  if (!std::isfinite(v)) return "-";
+  if (std::isnan(v)) return "-";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";  // an unbounded std
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
@@ -101,12 +102,13 @@ std::string pad(std::string s, std::size_t w) {
 
 std::string pm(const char* f, double v, double s) {
   std::string out = fmt(f, v);
-  if (std::isfinite(v) && std::isfinite(s)) out += " +- " + fmt("%.2g", s);
+  if (std::isfinite(v) && !std::isnan(s)) out += " +- " + fmt("%.2g", s);  // inf: unbounded
   return out;
 }
 
 std::string csv_number(double v) {
-  if (!std::isfinite(v)) return {};
+  if (std::isnan(v)) return {};
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";  // an unbounded std
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;

@@ -152,6 +152,91 @@ Estimate estimate_from_fit(const DecayFitResult& f) {
   return e;
 }
 
+// The decay rate the data fix best when the fast part is not resolved: the slow exponential's
+// rate w_n (zeta - sqrt(zeta^2 - 1)) when over-damped, the envelope's zeta w_n below (THEORY.md
+// section 2).
+double slow_rate_per_s(double fn_hz, double zeta) {
+  const double wn = kTwoPi * fn_hz;
+  return zeta > 1.0 ? wn * (zeta - std::sqrt(zeta * zeta - 1.0)) : zeta * wn;
+}
+
+// The 95 % profile-likelihood interval of zeta for a fit without oscillation: the zeta whose
+// best f_n (with the amplitudes, offset and drift profiled out, as profile_rss does) raises the
+// RSS by at most chi^2_1(0.95) = 3.84 sigma^2. Walks out from the estimate in steps that start
+// at a quarter of the curvature's std and grow by half each time, then bisects the crossing;
+// still inside at zeta_hat / 1000 or 100 zeta_hat, the interval is open there. At each zeta,
+// f_n is searched around the value that keeps the slow decay rate of the previous step.
+struct ProfileInterval {
+  double zeta_low = kNaN, zeta_high = kNaN;  // 0 and inf when open
+  double fn_low = kNaN, fn_high = kNaN;      // the range of the best f_n inside the interval
+};
+ProfileInterval profile_interval(std::span<const double> t, std::span<const double> x,
+                                 double fn_hat, double zeta_hat, double zeta_std, bool drift,
+                                 std::size_t parameters) {
+  ProfileInterval out;
+  const double rss_hat = profile_rss(t, x, fn_hat, zeta_hat, drift);
+  const double dof = static_cast<double>(x.size()) - static_cast<double>(parameters);
+  if (!(rss_hat > 0.0) || !(dof > 0.0) || !(zeta_hat > 0.0)) return out;
+  const double limit = rss_hat + 3.84 * rss_hat / dof;
+  // Best f_n at this zeta: a 9-point scan of log f over a factor 1.6 either side of `centre`,
+  // then golden section around the best point. Returns (f, rss).
+  const auto best_fn = [&](double zeta, double centre) {
+    constexpr int kScan = 9;
+    const double span = std::log(1.6), h = 2.0 * span / (kScan - 1);
+    const auto rss_at = [&](double u) {
+      return profile_rss(t, x, centre * std::exp(u), zeta, drift);
+    };
+    double best_u = 0.0, best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kScan; ++i) {
+      const double u = -span + h * i, r = rss_at(u);
+      if (r < best) best = r, best_u = u;
+    }
+    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+    double a = best_u - h, b = best_u + h;
+    double c = b - g * (b - a), d = a + g * (b - a), fc = rss_at(c), fd = rss_at(d);
+    for (int it = 0; it < 16; ++it) {
+      if (fc < fd) {
+        b = d, d = c, fd = fc, c = b - g * (b - a), fc = rss_at(c);
+      } else {
+        a = c, c = d, fc = fd, d = a + g * (b - a), fd = rss_at(d);
+      }
+    }
+    if (std::min(fc, fd) < best) best = std::min(fc, fd), best_u = fc < fd ? c : d;
+    return std::pair{centre * std::exp(best_u), best};
+  };
+  // The f_n at zeta that keeps the slow decay rate of (fn, zeta_from).
+  const auto along = [](double fn, double zeta_from, double zeta) {
+    const auto g = [](double z) { return z > 1.0 ? z - std::sqrt(z * z - 1.0) : z; };
+    return fn * g(zeta_from) / g(zeta);
+  };
+  out.fn_low = out.fn_high = fn_hat;
+  for (const int dir : {-1, +1}) {
+    double h = std::max(0.25 * (zeta_std > 0.0 ? zeta_std : 0.01 * zeta_hat), 1e-4 * zeta_hat);
+    double z_in = zeta_hat, f_in = fn_hat;
+    double edge = dir < 0 ? 0.0 : std::numeric_limits<double>::infinity();  // open
+    for (int k = 0; k < 60; ++k, h *= 1.5) {
+      double z = z_in + dir * h;
+      if (dir < 0 && z < 0.5 * z_in) z = 0.5 * z_in;  // geometric towards zero
+      if (z < 1e-3 * zeta_hat || z > 100.0 * zeta_hat) break;
+      const auto [fn, rss] = best_fn(z, along(f_in, z_in, z));
+      if (rss > limit) {
+        double lo = z_in, hi = z;  // inside, outside
+        for (int b = 0; b < 6; ++b) {
+          const double mid = 0.5 * (lo + hi);
+          (best_fn(mid, along(f_in, z_in, mid)).second > limit ? hi : lo) = mid;
+        }
+        edge = 0.5 * (lo + hi);
+        break;
+      }
+      z_in = z, f_in = fn;
+      out.fn_low = std::min(out.fn_low, fn);
+      out.fn_high = std::max(out.fn_high, fn);
+    }
+    (dir < 0 ? out.zeta_low : out.zeta_high) = edge;
+  }
+  return out;
+}
+
 }  // namespace
 
 Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t channel,
@@ -582,6 +667,60 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
 
   // 11. Estimates.
   Estimate fit_est = estimate_from_fit(f);
+  // Without oscillation the std from the curvature at the optimum can understate the
+  // uncertainty badly: over-damped, the fast exponential may be over within a sample or two,
+  // and then (f_n, zeta) slide along a ridge on which only the slow decay rate is fixed. The
+  // profile-likelihood interval of zeta says how far; where it is much wider than +-1.96 std,
+  // the std is widened to cover it (infinite where the interval is open).
+  if (!oscillating) {
+    const Strided sub = strided(tw, xw, fs, 0.0, 1u << 12);
+    const ProfileInterval pi =
+        profile_interval(sub.t, sub.x, f.mode.natural_frequency_hz, f.mode.damping_ratio,
+                         f.mode.damping_ratio_std, drift, f.parameters);
+    const double z = f.mode.damping_ratio, fn = f.mode.natural_frequency_hz;
+    const double z_std = std::max(z - pi.zeta_low, pi.zeta_high - z) / 1.96;
+    const double fn_std = std::max(fn - pi.fn_low, pi.fn_high - fn) / 1.96;
+    fit_est.numbers.emplace_back("decay_rate_per_s", slow_rate_per_s(fn, z));
+    fit_est.numbers.emplace_back("zeta_95_low", pi.zeta_low);
+    fit_est.numbers.emplace_back("zeta_95_high", pi.zeta_high);
+    // Each std is widened where the profile says far more (also where the curvature gave none).
+    const auto wider = [](double profile, double curvature) {
+      return !std::isnan(profile) && !(profile <= 1.5 * curvature);
+    };
+    // Over-damped with the slow exponential hardly decaying in the window: it cannot be told
+    // from the offset, and the one decay the record shows is the fast one's.
+    const double slow_decay = slow_rate_per_s(fn, z) * (tw.back() - tw.front());
+    if (z > 1.0 && slow_decay < 0.1) {
+      fit_est.damping_ratio_std = fit_est.natural_frequency_hz_std =
+          std::numeric_limits<double>::infinity();
+      id.warnings.push_back(
+          "the slow exponential of the fitted over-damped response falls by only " +
+          fmt("%.2g", 100.0 * (1.0 - std::exp(-slow_decay))) +
+          " % over the window: it cannot be told from the offset, so f_n and zeta are not "
+          "determined, only one decay rate (" +
+          fmt("%.4g", kTwoPi * fn * (z + std::sqrt(z * z - 1.0))) + " 1/s); their std is infinite");
+    } else if (wider(z_std, fit_est.damping_ratio_std) && !std::isfinite(pi.zeta_high)) {
+      fit_est.damping_ratio_std = fit_est.natural_frequency_hz_std =
+          std::numeric_limits<double>::infinity();
+      id.warnings.push_back(
+          "the record bounds zeta only from below (zeta >= " + fmt("%.3g", pi.zeta_low) +
+          " at 95 %): f_n and zeta are not determined apart, only the slow decay rate " +
+          fmt("%.4g", slow_rate_per_s(fn, z)) +
+          " 1/s (the fast part of an over-damped response is over within a sample or two); "
+          "their std is infinite");
+    } else if (wider(z_std, fit_est.damping_ratio_std) ||
+               wider(fn_std, fit_est.natural_frequency_hz_std)) {
+      if (wider(z_std, fit_est.damping_ratio_std)) fit_est.damping_ratio_std = z_std;
+      if (wider(fn_std, fit_est.natural_frequency_hz_std))
+        fit_est.natural_frequency_hz_std = fn_std;
+      id.warnings.push_back(
+          "f_n and zeta are poorly determined: the 95 % profile-likelihood "
+          "interval of zeta is " +
+          fmt("%.3g", pi.zeta_low) + " .. " + fmt("%.3g", pi.zeta_high) + " (f_n " +
+          fmt("%.4g", pi.fn_low) + " .. " + fmt("%.4g", pi.fn_high) +
+          " Hz), far from +-1.96 std of the curvature; the std covers it");
+    }
+  }
   id.estimates.push_back(fit_est);
   if (ld) {
     Estimate e;

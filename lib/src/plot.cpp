@@ -39,6 +39,7 @@ std::string px(double v) {
 // value +- std, the value rounded to the std's second significant digit.
 std::string format_pm(double v, double s) {
   if (!std::isfinite(v)) return "-";
+  if (std::isinf(s) && s > 0.0) return fmt("%.6g", v) + " \u00b1 \u221e";  // unbounded
   if (!std::isfinite(s) || s <= 0.0) return fmt("%.6g", v);
   const int e = static_cast<int>(std::floor(std::log10(s)));
   const int decimals = 1 - e;

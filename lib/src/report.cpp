@@ -35,7 +35,8 @@ std::string dump(const ordered_json& j, int indent) {
 }
 
 std::string fmt(const char* f, double v) {
-  if (!std::isfinite(v)) return "-";
+  if (std::isnan(v)) return "-";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";  // an unbounded std
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
@@ -122,9 +123,10 @@ std::string format_report(const Identification& id) {
   out += "  " + pad("method", wm) + pad("f_n [Hz]", wn) + pad("zeta", wn) + "f_d [Hz]\n";
   for (const auto& e : id.estimates) {
     std::string f = fmt("%.6g", e.natural_frequency_hz);
-    if (std::isfinite(e.natural_frequency_hz_std)) f += " +- " + fmt("%.2g", e.natural_frequency_hz_std);
+    if (!std::isnan(e.natural_frequency_hz_std))
+      f += " +- " + fmt("%.2g", e.natural_frequency_hz_std);
     std::string z = fmt("%.5g", e.damping_ratio);
-    if (std::isfinite(e.damping_ratio_std)) z += " +- " + fmt("%.2g", e.damping_ratio_std);
+    if (!std::isnan(e.damping_ratio_std)) z += " +- " + fmt("%.2g", e.damping_ratio_std);
     out += "  " + pad(e.method + (e.valid ? "" : " (invalid)"), wm) + pad(f, wn) + pad(z, wn) +
            fmt("%.6g", e.damped_frequency_hz) + "\n";
   }

@@ -33,9 +33,11 @@ struct Series {
 struct Estimate {
   std::string method;  ///< e.g. "time_fit", "log_decrement", "half_power", "frf_fit"
   double natural_frequency_hz = kNaN;
-  double natural_frequency_hz_std = kNaN;  ///< standard error; NaN when the method gives none
+  /// Standard error; NaN when the method gives none, +inf when the record bounds it on one side
+  /// only (time_fit without oscillation: see its numbers zeta_95_low / zeta_95_high).
+  double natural_frequency_hz_std = kNaN;
   double damping_ratio = kNaN;
-  double damping_ratio_std = kNaN;
+  double damping_ratio_std = kNaN;  ///< as natural_frequency_hz_std
   double damped_frequency_hz = kNaN;
   bool valid = true;   ///< false: the estimator ran but its answer is not to be used
   std::string note;    ///< why it is invalid, or a caveat
@@ -102,7 +104,11 @@ struct IdentifyOptions {
   bool keep_curves = false;
 };
 
-/// Free decay of `record.channels[channel]` (THEORY.md sections 2-3).
+/// Free decay of `record.channels[channel]` (THEORY.md sections 2-3). Without oscillation the
+/// time_fit estimate also carries the 95 % profile-likelihood interval of zeta (numbers
+/// zeta_95_low, zeta_95_high: the zeta whose best f_n raises the RSS by at most 3.84 sigma^2) and
+/// the slow decay rate decay_rate_per_s = w_n (zeta - sqrt(zeta^2 - 1)), or zeta w_n below
+/// zeta = 1; its std is widened to cover a far wider interval, and infinite for an open one.
 [[nodiscard]] Expected<Identification> identify_free_decay(const TimeRecord& record,
                                                            std::size_t channel,
                                                            const IdentifyOptions& options = {});
