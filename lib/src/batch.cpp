@@ -18,6 +18,7 @@
 #include <mutex>
 #include <thread>
 
+#include "format.hpp"
 #include "sdofid/csv.hpp"
 #include "sdofid/frf.hpp"
 #include "sdofid/report.hpp"
@@ -87,13 +88,7 @@ BatchItem run_one(const std::filesystem::path& path, const FileOptions& options,
   return item;
 }
 
-std::string fmt(const char* f, double v) {
-  if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";  // an unbounded std
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+using detail::fmt;
 
 std::string pad(std::string s, std::size_t w) {
   if (s.size() < w) s.append(w - s.size(), ' ');

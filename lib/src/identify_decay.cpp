@@ -206,8 +206,7 @@ ProfileInterval profile_interval(std::span<const double> t, std::span<const doub
   };
   // The f_n at zeta that keeps the slow decay rate of (fn, zeta_from).
   const auto along = [](double fn, double zeta_from, double zeta) {
-    const auto g = [](double z) { return z > 1.0 ? z - std::sqrt(z * z - 1.0) : z; };
-    return fn * g(zeta_from) / g(zeta);
+    return slow_rate_per_s(fn, zeta_from) / slow_rate_per_s(1.0, zeta);
   };
   out.fn_low = out.fn_high = fn_hat;
   for (const int dir : {-1, +1}) {
@@ -687,35 +686,35 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     const auto wider = [](double profile, double curvature) {
       return !std::isnan(profile) && !(profile <= 1.5 * curvature);
     };
-    // Over-damped with the slow exponential hardly decaying in the window: it cannot be told
-    // from the offset, and the one decay the record shows is the fast one's.
+    const bool wide_z = wider(z_std, fit_est.damping_ratio_std);
+    const bool wide_f = wider(fn_std, fit_est.natural_frequency_hz_std);
+    // Why f_n and zeta are not determined at all, if they are not: the slow exponential hardly
+    // decays in the window (it cannot be told from the offset; the one decay the record shows
+    // is the fast one's), or the interval of zeta is open above.
+    std::string undetermined;
     const double slow_decay = slow_rate_per_s(fn, z) * (tw.back() - tw.front());
     if (z > 1.0 && slow_decay < 0.1) {
+      undetermined = "the slow exponential of the fitted over-damped response falls by only " +
+                     fmt("%.2g", 100.0 * (1.0 - std::exp(-slow_decay))) +
+                     " % over the window: it cannot be told from the offset, so f_n and zeta are "
+                     "not determined, only one decay rate (" +
+                     fmt("%.4g", kTwoPi * fn * (z + std::sqrt(z * z - 1.0))) + " 1/s)";
+    } else if (wide_z && !std::isfinite(pi.zeta_high)) {
+      undetermined = "the record bounds zeta only from below (zeta >= " + fmt("%.3g", pi.zeta_low) +
+                     " at 95 %): f_n and zeta are not determined apart, only the slow decay rate " +
+                     fmt("%.4g", slow_rate_per_s(fn, z)) +
+                     " 1/s (the fast part of an over-damped response is over within a sample or "
+                     "two)";
+    }
+    if (!undetermined.empty()) {
       fit_est.damping_ratio_std = fit_est.natural_frequency_hz_std =
           std::numeric_limits<double>::infinity();
+      id.warnings.push_back(undetermined + "; their std is infinite");
+    } else if (wide_z || wide_f) {
+      if (wide_z) fit_est.damping_ratio_std = z_std;
+      if (wide_f) fit_est.natural_frequency_hz_std = fn_std;
       id.warnings.push_back(
-          "the slow exponential of the fitted over-damped response falls by only " +
-          fmt("%.2g", 100.0 * (1.0 - std::exp(-slow_decay))) +
-          " % over the window: it cannot be told from the offset, so f_n and zeta are not "
-          "determined, only one decay rate (" +
-          fmt("%.4g", kTwoPi * fn * (z + std::sqrt(z * z - 1.0))) + " 1/s); their std is infinite");
-    } else if (wider(z_std, fit_est.damping_ratio_std) && !std::isfinite(pi.zeta_high)) {
-      fit_est.damping_ratio_std = fit_est.natural_frequency_hz_std =
-          std::numeric_limits<double>::infinity();
-      id.warnings.push_back(
-          "the record bounds zeta only from below (zeta >= " + fmt("%.3g", pi.zeta_low) +
-          " at 95 %): f_n and zeta are not determined apart, only the slow decay rate " +
-          fmt("%.4g", slow_rate_per_s(fn, z)) +
-          " 1/s (the fast part of an over-damped response is over within a sample or two); "
-          "their std is infinite");
-    } else if (wider(z_std, fit_est.damping_ratio_std) ||
-               wider(fn_std, fit_est.natural_frequency_hz_std)) {
-      if (wider(z_std, fit_est.damping_ratio_std)) fit_est.damping_ratio_std = z_std;
-      if (wider(fn_std, fit_est.natural_frequency_hz_std))
-        fit_est.natural_frequency_hz_std = fn_std;
-      id.warnings.push_back(
-          "f_n and zeta are poorly determined: the 95 % profile-likelihood "
-          "interval of zeta is " +
+          "f_n and zeta are poorly determined: the 95 % profile-likelihood interval of zeta is " +
           fmt("%.3g", pi.zeta_low) + " .. " + fmt("%.3g", pi.zeta_high) + " (f_n " +
           fmt("%.4g", pi.fn_low) + " .. " + fmt("%.4g", pi.fn_high) +
           " Hz), far from +-1.96 std of the curvature; the std covers it");

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "format.hpp"
+
 namespace sdofid {
 namespace {
 
@@ -34,13 +36,7 @@ std::string dump(const ordered_json& j, int indent) {
   return j.dump(indent < 0 ? -1 : indent, ' ', false, ordered_json::error_handler_t::replace);
 }
 
-std::string fmt(const char* f, double v) {
-  if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";  // an unbounded std
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+using detail::fmt;
 
 std::string pad(std::string s, std::size_t w, bool right = false) {
   if (s.size() >= w) return s;

@@ -108,7 +108,8 @@ struct IdentifyOptions {
 /// time_fit estimate also carries the 95 % profile-likelihood interval of zeta (numbers
 /// zeta_95_low, zeta_95_high: the zeta whose best f_n raises the RSS by at most 3.84 sigma^2) and
 /// the slow decay rate decay_rate_per_s = w_n (zeta - sqrt(zeta^2 - 1)), or zeta w_n below
-/// zeta = 1; its std is widened to cover a far wider interval, and infinite for an open one.
+/// zeta = 1; its std is widened to cover a far wider interval, and infinite for an open one or
+/// when the slow exponential falls by less than 10 % over the window (it is then the offset's).
 [[nodiscard]] Expected<Identification> identify_free_decay(const TimeRecord& record,
                                                            std::size_t channel,
                                                            const IdentifyOptions& options = {});

@@ -1,0 +1,20 @@
+// Private: one number as text for tables, summaries and reports.
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace sdofid::detail {
+
+/// v in the printf format f (one double conversion); "-" for NaN (no value), "inf" / "-inf"
+/// for an infinite one (an unbounded standard error).
+inline std::string fmt(const char* f, double v) {
+  if (std::isnan(v)) return "-";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace sdofid::detail
