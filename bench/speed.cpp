@@ -12,7 +12,8 @@
 //   common  zeta = 0.02: the decay ends in the noise after about 0.7 s, the rest is noise;
 //   hard    zeta such that the envelope falls to 30 % at the end: it rings through the record.
 // Wall time and peak RSS of each child from posix_spawn + wait4 (ru_maxrss); the page cache is
-// warm (the files were just written). Best of R runs (R = --repeats for N <= 2*10^6, else 1).
+// warm (the files were just written). Best of R runs (R = --repeats for N <= 2*10^6, else 1;
+// sdof-id alone 3 R up to 10^5 samples, and for its start-up time).
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/resource.h>
@@ -205,6 +206,12 @@ double min_finite(const std::vector<double>& v) {
   for (double x : v)
     if (std::isfinite(x)) m = std::isfinite(m) ? std::min(m, x) : x;
   return m;
+}
+
+// sdof-id's runs of a file of n samples (or of a run that reads no file: n = 0): three times
+// the repeats up to 10^5 samples, where a run takes milliseconds.
+int small_reps(std::size_t n, int repeats) {
+  return n <= 100000 ? 3 * repeats : repeats;
 }
 
 // The minimum of each measured quantity over the repeats.
@@ -420,6 +427,14 @@ int main(int argc, char** argv) {
         sdof_runs.push_back(std::move(c));
         stages_in_process();
       }
+      // Up to 10^5 samples a run takes tens of milliseconds, where a moment's wait for a core
+      // weighs most: sdof-id best of three times as many runs there (pandas' runs stay as they
+      // are: the ratio to it is not a target at these sizes).
+      for (int r = reps; r < small_reps(n, a.repeats); ++r) {
+        ChildRun c = run_child({a.sdof_id, row.c.file.string(), "--json"}, dir / "sdof.out");
+        if (!c.ok) row.problem += fmt("sdof-id exit %d; ", c.exit_code);
+        sdof_runs.push_back(std::move(c));
+      }
       // The in-process stages take seconds, not the minute of a pandas run: best of all the
       // repeats at every size (a single run on this shared machine can be 30 % slow).
       for (int r = reps; r < a.repeats; ++r) {
@@ -490,7 +505,7 @@ int main(int argc, char** argv) {
       fs::remove(batch_args[i], ec);
   }
   std::vector<ChildRun> starts;
-  for (int r = 0; r < std::max(3, a.repeats); ++r)
+  for (int r = 0; r < small_reps(0, a.repeats); ++r)
     starts.push_back(run_child({a.sdof_id, "--version"}, dir / "version.out"));
   const ChildRun start_best = best_of(starts);
 
@@ -508,13 +523,15 @@ int main(int argc, char** argv) {
       fmt("`sdof-id FILE --json` (sdof-id %s) end to end against `%s -c \"import sys, pandas; "
           "pandas.read_csv(sys.argv[1])\" FILE` on the same file, side by side (alternating runs; "
           "best of %d "
-          "runs up to 2 M samples, 1 run above; the in-process stages best of %d at every size), "
+          "runs up to 2 M samples, 1 run above, sdof-id's best of %d up to 100 k samples; the "
+          "in-process stages best of %d at every size), "
           "warm page cache; %.0f s in all; load average %s "
           "at the start, "
           "%s at the end (the machine is shared: wall times include waiting for a core, CPU times "
           "do not).\n\n",
           version.ok ? version.output.substr(0, version.output.find('\n')).c_str() : "?",
-          a.python.c_str(), a.repeats, a.repeats, total_s, load_start.c_str(), load_end.c_str());
+          a.python.c_str(), a.repeats, small_reps(0, a.repeats), a.repeats, total_s,
+          load_start.c_str(), load_end.c_str());
   md +=
       "Files: `time_s,accel_ms2` rows written with `%.6f,%.7f` (about 22 bytes a row) from "
       "simulate_free_decay: "

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -92,6 +93,87 @@ TEST(DecayFit, StandardErrorsMatchTheScatter) {
   }
   EXPECT_NEAR(std::sqrt(sf / runs), 1.0, 0.15);
   EXPECT_NEAR(std::sqrt(sz / runs), 1.0, 0.15);
+}
+
+// The model on a uniform grid (one complex product a sample, re-anchored every block, exact
+// functions where w_d tau < 1) against the closed form sample by sample, in every regime and
+// over many blocks, the first one included.
+TEST(DecayFit, EvaluatedModelMatchesTheClosedForm) {
+  for (const double zeta : {1e-4, 0.01, 0.2, 0.9, 0.97, 1.0, 1.5}) {
+    for (const double fs_per_fn : {4.0, 20.0, 1000.0}) {
+      const double fn = 3.0, fs = fs_per_fn * fn;
+      DecayFitResult f;
+      f.start_time_s = 0.5;
+      f.mode.natural_frequency_hz = fn;
+      f.mode.damping_ratio = zeta;
+      f.mode.initial_displacement = 0.7;
+      f.mode.initial_velocity = -4.0;
+      f.offset = 0.1;
+      f.drift_per_s = -0.02;
+      std::vector<double> t(3000);
+      for (std::size_t i = 0; i < t.size(); ++i) t[i] = 0.5 + static_cast<double>(i) / fs;
+      const std::vector<double> y = evaluate_free_decay(f, t);
+      ASSERT_EQ(y.size(), t.size());
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        const double tau = t[i] - 0.5;
+        const double exact = 0.1 - 0.02 * tau + free_response(tau, fn, zeta, 0.7, -4.0);
+        ASSERT_NEAR(y[i], exact, 1e-11)
+            << "zeta " << zeta << ", fs/fn " << fs_per_fn << ", sample " << i;
+      }
+    }
+  }
+}
+
+// The variable-projection profile equals the residual of a direct least-squares fit of offset,
+// drift and the two amplitudes (basis from the closed form), also off the optimum.
+TEST(DecayFit, ProfileRssIsTheLinearLeastSquaresResidual) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  const Rec r = decay(6.0, 0.03, 300.0, 2500, 1.0, 2.0, 0.3, 0.01);
+  std::vector<double> x = r.x;
+  for (double& v : x) v += noise(rng);
+  for (const double fn : {5.9, 6.0, 6.3}) {
+    for (const double zeta : {0.01, 0.03, 0.5, 1.2}) {
+      const double wn = 2.0 * M_PI * fn;
+      // Normal equations of the four basis columns, in long double, by Gauss-Jordan elimination.
+      constexpr int kCols = 4;
+      std::vector<std::array<long double, kCols>> rows(x.size());
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const double tau = r.t[i] - r.t[0];
+        rows[i] = {free_response(tau, fn, zeta, 1.0, -zeta * wn),  // e^{-alpha t} cos-like
+                   free_response(tau, fn, zeta, 0.0, 1.0),         // e^{-alpha t} sin-like
+                   1.0L, tau};
+      }
+      long double m[kCols][kCols + 1] = {};
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        for (int j = 0; j < kCols; ++j) {
+          for (int k = 0; k < kCols; ++k) m[j][k] += rows[i][j] * rows[i][k];
+          m[j][kCols] += rows[i][j] * x[i];
+        }
+      }
+      for (int j = 0; j < kCols; ++j) {
+        int piv = j;
+        for (int k = j + 1; k < kCols; ++k) {
+          if (std::abs(m[k][j]) > std::abs(m[piv][j])) piv = k;
+        }
+        std::swap(m[j], m[piv]);
+        for (int k = 0; k < kCols; ++k) {
+          if (k == j) continue;
+          const long double q = m[k][j] / m[j][j];
+          for (int c = j; c <= kCols; ++c) m[k][c] -= q * m[j][c];
+        }
+      }
+      long double direct = 0.0L;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        long double model = 0.0L;
+        for (int j = 0; j < kCols; ++j) model += rows[i][j] * m[j][kCols] / m[j][j];
+        direct += (model - x[i]) * (model - x[i]);
+      }
+      const double profile = profile_rss(r.t, x, fn, zeta, true);
+      EXPECT_NEAR(profile, static_cast<double>(direct), 1e-9 * static_cast<double>(direct))
+          << "f_n " << fn << ", zeta " << zeta;
+    }
+  }
 }
 
 TEST(DecayFit, RefusesBadInput) {

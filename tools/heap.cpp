@@ -32,7 +32,14 @@ void prepare_heap() noexcept {
   if (!(end > reinterpret_cast<std::uintptr_t>(before) && begin < end)) return;
   const std::uintptr_t from = (begin + kHugePage - 1) & ~(kHugePage - 1);
   const std::uintptr_t to = end & ~(kHugePage - 1);
-  if (to > from) madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE);
+  if (!(to > from)) return;
+  madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE);
+  // The heap's free top starts below the first huge page, and every allocation is cut from
+  // it in turn: the first (up to 2 MiB) would take 4 KiB faults, several hundred of them. A
+  // spacer block, held for the life of the process and never touched, moves the top up to
+  // the huge pages (it costs address space only).
+  [[maybe_unused]] static void* volatile spacer = nullptr;  // volatile: not to be elided
+  if (from - begin >= 4096) spacer = std::malloc(from - begin);
 #endif
 }
 

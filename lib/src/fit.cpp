@@ -64,44 +64,53 @@ struct BasisBlock {
   std::array<double, kBlock> t, ec, es, dec_dwn, dec_dzeta, des_dwn, des_dzeta;
 };
 
-// b = free_basis(tau(lo + k), wn, zeta) for k < count. On a uniform grid of an under-damped
-// mode, e^{(-alpha + i w_d) tau} advances by one complex product a sample, re-anchored on the
-// exact functions at the start of every block (the recurrence loses ~count ulp).
+// What a pass over the samples needs: the model only, the model and the basis of the linear
+// parameters (ec, es of each mode, offset, drift), or the whole Jacobian.
+enum class Need { kModel, kBasis, kJacobian };
+
+// b = free_basis(tau(lo + k), wn, zeta) for k < count (the derivatives only with
+// `derivatives`). On a uniform grid of an under-damped mode, e^{(-alpha + i w_d) tau} advances
+// by one complex product a sample, re-anchored on the exact functions at the start of every
+// block (the recurrence loses ~count ulp). Samples with w_d tau < 1 take the exact functions:
+// there the derivatives below would cancel (t ec - es ~ tau^3).
 void basis_block(const Grid& g, std::size_t lo, Eigen::Index count, double wn, double zeta,
-                 BasisBlock& b) {
+                 bool derivatives, BasisBlock& b) {
   const double q = wn * wn * (1.0 - zeta * zeta);
   for (Eigen::Index k = 0; k < count; ++k) b.t[k] = g.tau(lo + static_cast<std::size_t>(k));
-  const double t_first = b.t[0];
-  // free_basis switches to its series where q tau^2 < 1 (near critical damping, or the first
-  // samples): evaluate those directly.
-  if (g.dt <= 0.0 || !(zeta < 0.95) || q * t_first * t_first < 1.0) {
-    for (Eigen::Index k = 0; k < count; ++k) {
-      const FreeBasis f = free_basis(b.t[k], wn, zeta);
-      b.ec[k] = f.ec;
-      b.es[k] = f.es;
-      b.dec_dwn[k] = f.dec_dwn;
-      b.dec_dzeta[k] = f.dec_dzeta;
-      b.des_dwn[k] = f.des_dwn;
-      b.des_dzeta[k] = f.des_dzeta;
-    }
-    return;
+  Eigen::Index k_rec = 0;  // the first sample of the recurrence
+  if (g.dt <= 0.0 || !(zeta < 0.95)) {
+    k_rec = count;
+  } else {
+    while (k_rec < count && q * b.t[k_rec] * b.t[k_rec] < 1.0) ++k_rec;
   }
+  for (Eigen::Index k = 0; k < k_rec; ++k) {
+    const FreeBasis f = free_basis(b.t[k], wn, zeta);
+    b.ec[k] = f.ec;
+    b.es[k] = f.es;
+    b.dec_dwn[k] = f.dec_dwn;
+    b.dec_dzeta[k] = f.dec_dzeta;
+    b.des_dwn[k] = f.des_dwn;
+    b.des_dzeta[k] = f.des_dzeta;
+  }
+  if (k_rec == count) return;
+  const double t_first = b.t[k_rec];
   const double alpha = zeta * wn, wd = std::sqrt(q), inv_wd = 1.0 / wd, inv_2q = 0.5 / q;
   const double q_wn = 2.0 * wn * (1.0 - zeta * zeta), q_zeta = -2.0 * wn * wn * zeta;
-  // u = e^{-alpha t} (cos w_d t + i sin w_d t), advanced by the step factor.
+  // u = e^{(-alpha + i w_d) t}, stepped by s = e^{(-alpha + i w_d) dt}.
   const double step_abs = std::exp(-alpha * g.dt);
   const double sr = step_abs * std::cos(wd * g.dt), si = step_abs * std::sin(wd * g.dt);
   const double u_abs = std::exp(-alpha * t_first);
   double ur = u_abs * std::cos(wd * t_first), ui = u_abs * std::sin(wd * t_first);
-  for (Eigen::Index k = 0; k < count; ++k) {
+  for (Eigen::Index k = k_rec; k < count; ++k) {
     b.ec[k] = ur;
     b.es[k] = ui * inv_wd;
     const double next_r = ur * sr - ui * si;
     ui = ur * si + ui * sr;
     ur = next_r;
   }
+  if (!derivatives) return;
   // The closed forms of free_basis for q > 0 (THEORY.md section 2).
-  for (Eigen::Index k = 0; k < count; ++k) {
+  for (Eigen::Index k = k_rec; k < count; ++k) {
     const double t = b.t[k], ec = b.ec[k], es = b.es[k];
     const double ec_q = -0.5 * t * es, es_q = (t * ec - es) * inv_2q;
     b.dec_dwn[k] = -t * zeta * ec + q_wn * ec_q;
@@ -112,10 +121,12 @@ void basis_block(const Grid& g, std::size_t lo, Eigen::Index count, double wn, d
 }
 
 // Calls block_fn(first, count, model, rows) for consecutive blocks covering [lo, hi): the model
-// at p on the block and (when want_rows) its gradient with respect to p, one column a parameter.
+// at p on the block and, as `need` asks, its gradient with respect to p, one column a parameter
+// (kBasis: only the columns of the linear parameters; the others are left unset).
 template <typename BlockFn>
 void for_each_block(const Grid& g, std::size_t lo, std::size_t hi, const double* p,
-                    const Layout& layout, bool want_rows, BlockFn&& block_fn) {
+                    const Layout& layout, Need need, BlockFn&& block_fn) {
+  const bool want_rows = need != Need::kModel;
   const auto modes = static_cast<std::size_t>(layout.modes);
   std::vector<double> wn(modes), zeta(modes);
   for (std::size_t m = 0; m < modes; ++m) {
@@ -133,18 +144,20 @@ void for_each_block(const Grid& g, std::size_t lo, std::size_t hi, const double*
     model.setConstant(p[off]);
     for (std::size_t m = 0; m < modes; ++m) {
       BasisBlock& b = *basis;
-      basis_block(g, b0, count, wn[m], zeta[m], b);
+      basis_block(g, b0, count, wn[m], zeta[m], need == Need::kJacobian, b);
       const double a = p[kPerMode * m + 2], c = p[kPerMode * m + 3];
       const Eigen::Map<const BlockVector> ec(b.ec.data(), count), es(b.es.data(), count);
       model += a * ec + c * es;
       if (want_rows) {
         const auto j = static_cast<Eigen::Index>(kPerMode * m);
-        const Eigen::Map<const BlockVector> dcw(b.dec_dwn.data(), count),
-            dsw(b.des_dwn.data(), count);
-        const Eigen::Map<const BlockVector> dcz(b.dec_dzeta.data(), count),
-            dsz(b.des_dzeta.data(), count);
-        rows.col(j) = wn[m] * (a * dcw + c * dsw);
-        rows.col(j + 1) = zeta[m] * (a * dcz + c * dsz);
+        if (need == Need::kJacobian) {
+          const Eigen::Map<const BlockVector> dcw(b.dec_dwn.data(), count),
+              dsw(b.des_dwn.data(), count);
+          const Eigen::Map<const BlockVector> dcz(b.dec_dzeta.data(), count),
+              dsz(b.des_dzeta.data(), count);
+          rows.col(j) = wn[m] * (a * dcw + c * dsw);
+          rows.col(j + 1) = zeta[m] * (a * dcz + c * dsz);
+        }
         rows.col(j + 2) = ec;
         rows.col(j + 3) = es;
       }
@@ -186,7 +199,7 @@ NormalEquations accumulate(const Grid& g, std::span<const double> x, const Layou
     out.jtr = Eigen::VectorXd::Zero(np);
     BlockVector res(kBlock);
     for_each_block(
-        g, lo, hi, p.data(), layout, true,
+        g, lo, hi, p.data(), layout, Need::kJacobian,
         [&](std::size_t b0, Eigen::Index count, const BlockVector& model, const BlockMatrix& rows) {
           res = model - Eigen::Map<const Eigen::VectorXd>(x.data() + b0, count);
           out.rss += res.squaredNorm();
@@ -260,7 +273,8 @@ class DecayCost final : public ceres::CostFunction {
     double* jac = (jacobians != nullptr) ? jacobians[0] : nullptr;
     bool finite = true;
     for_each_block(
-        grid_, 0, x_.size(), parameters[0], layout_, jac != nullptr,
+        grid_, 0, x_.size(), parameters[0], layout_,
+        jac != nullptr ? Need::kJacobian : Need::kModel,
         [&](std::size_t b0, Eigen::Index count, const BlockVector& model, const BlockMatrix& rows) {
           Eigen::Map<Eigen::VectorXd> r(residuals + b0, count);
           r = model - Eigen::Map<const Eigen::VectorXd>(x_.data() + b0, count);
@@ -291,7 +305,7 @@ double solve_linear(const Grid& g, std::span<const double> x, const Layout& layo
   BlockMatrix a(kBlock, nl);
   // The linear columns are the model's gradient with respect to (a_m, b_m, c0, c1).
   for_each_block(
-      g, 0, x.size(), p.data(), layout, true,
+      g, 0, x.size(), p.data(), layout, Need::kBasis,
       [&](std::size_t b0, Eigen::Index count, const BlockVector&, const BlockMatrix& rows) {
         a.resize(count, nl);
         for (int m = 0; m < layout.modes; ++m) {
@@ -406,7 +420,7 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
   so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::DENSE_QR;
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   so.max_num_iterations = options.max_iterations;
   // With bounds, Ceres by default follows every trust-region step with a projected line
   // search, which costs one more Jacobian a step; the bounds above are far from the optimum
@@ -551,7 +565,7 @@ std::vector<double> evaluate_free_decay(const DecayFitResult& fit, std::span<con
     const bool finite = std::all_of(p.begin(), p.end(), [](double v) { return std::isfinite(v); });
     if (finite) {
       for_each_block(
-          grid, 0, y.size(), p.data(), layout, false,
+          grid, 0, y.size(), p.data(), layout, Need::kModel,
           [&](std::size_t b0, Eigen::Index count, const BlockVector& model, const BlockMatrix&) {
             Eigen::Map<Eigen::VectorXd>(y.data() + b0, count) = model;
           });

@@ -594,7 +594,12 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     const std::size_t rn = std::min(xw.size(), kSpectrumSamples);
     std::vector<double> res = evaluate_free_decay(*fit, tw.subspan(0, rn));
     for (std::size_t i = 0; i < rn; ++i) res[i] = xw[i] - res[i];
-    const Spectrum rs = amplitude_spectrum(res, fs, decay_spectrum_options());
+    // Not zero-padded (half the cost): a candidate needs no finer frequency than a bin (the fit
+    // refines it), and its interpolated height and the median floor are about those of the
+    // padded spectrum.
+    SpectrumOptions ro = decay_spectrum_options();
+    ro.zero_pad_factor = 1;
+    const Spectrum rs = amplitude_spectrum(res, fs, ro);
     const auto rp = spectral_peaks(rs, 3.0 / (tw[rn - 1] - tw.front()), fs / 2, 60, 0.0);
     const double fm = fit->mode.natural_frequency_hz;
     const double rfloor = detail::median(rs.magnitude);
