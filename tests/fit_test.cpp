@@ -176,6 +176,34 @@ TEST(DecayFit, ProfileRssIsTheLinearLeastSquaresResidual) {
   }
 }
 
+// Gauss-Newton steps alone, from near the optimum, reach the optimum Ceres finds (to a
+// hundredth of a standard error) in a few steps, with the same standard errors.
+TEST(DecayFit, GaussNewtonOnlyFromNearTheOptimumAgreesWithCeres) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  Rec r = decay(12.0, 0.01, 400.0, 3000, 1.0, 0.0, 0.1, 0.02);
+  for (double& v : r.x) v += noise(rng);
+  DecayFitOptions o;
+  o.initial = {12.05, 0.012};
+  o.fit_drift = true;
+  const auto full = fit_free_decay(r.t, r.x, o);
+  ASSERT_TRUE(full && full->converged);
+  DecayFitOptions g = o;
+  g.gauss_newton_only = true;
+  const double fn_std = full->mode.natural_frequency_hz_std, z_std = full->mode.damping_ratio_std;
+  g.initial = {full->mode.natural_frequency_hz + 2.0 * fn_std,
+               full->mode.damping_ratio - 2.0 * z_std};
+  const auto gn = fit_free_decay(r.t, r.x, g);
+  ASSERT_TRUE(gn);
+  EXPECT_TRUE(gn->converged) << gn->termination;
+  EXPECT_LE(gn->iterations, 3);
+  EXPECT_NEAR(gn->mode.natural_frequency_hz, full->mode.natural_frequency_hz, 0.01 * fn_std);
+  EXPECT_NEAR(gn->mode.damping_ratio, full->mode.damping_ratio, 0.01 * z_std);
+  EXPECT_NEAR(gn->mode.natural_frequency_hz_std, fn_std, 0.01 * fn_std);
+  EXPECT_NEAR(gn->mode.damping_ratio_std, z_std, 0.01 * z_std);
+  EXPECT_NEAR(gn->drift_per_s, full->drift_per_s, 1e-3 * std::abs(full->drift_per_s));
+}
+
 TEST(DecayFit, RefusesBadInput) {
   const Rec r = decay(5, 0.01, 100, 5, 1, 0, 0);
   DecayFitOptions o;

@@ -337,6 +337,54 @@ double solve_linear(const Grid& g, std::span<const double> x, const Layout& layo
   return std::max(0.0, btb - c.dot(atb));
 }
 
+// Damped Gauss-Newton on all samples from p (ne: the normal equations at p), one streaming
+// pass a trial, at most six steps: p and ne end at the last accepted point. Settled when the
+// remaining step is below a hundredth of a standard error (its length in the metric J^T J,
+// against the residual variance; no pass is spent to confirm it) or the cost stops falling.
+struct GaussNewton {
+  bool settled = false;
+  int steps = 0;
+};
+
+GaussNewton gauss_newton(const Grid& grid, std::span<const double> x, const Layout& layout,
+                         std::vector<double>& p, NormalEquations& ne) {
+  const std::size_t n = x.size(), np = p.size();
+  GaussNewton gn;
+  for (int it = 0; it < 6; ++it) {
+    const Eigen::VectorXd sc = ne.jtj.diagonal().cwiseSqrt().cwiseMax(1e-300);
+    const Eigen::MatrixXd a =
+        sc.cwiseInverse().asDiagonal() * ne.jtj * sc.cwiseInverse().asDiagonal();
+    const Eigen::VectorXd step =
+        -(sc.cwiseInverse().asDiagonal() * a.ldlt().solve(sc.cwiseInverse().asDiagonal() * ne.jtr));
+    if (!step.allFinite()) return gn;
+    const double s2 = ne.rss / static_cast<double>(n - np);
+    if (step.dot(ne.jtj * step) <= 1e-4 * s2) {
+      gn.settled = true;
+      return gn;
+    }
+    double lambda = 1.0;
+    bool accepted = false;
+    for (int k = 0; k < 6 && !accepted; ++k, lambda *= 0.5) {
+      std::vector<double> q = p;
+      for (std::size_t j = 0; j < np; ++j) q[j] += lambda * step[static_cast<Eigen::Index>(j)];
+      NormalEquations trial = accumulate(grid, x, layout, q);
+      if (std::isfinite(trial.rss) && trial.rss <= ne.rss) {
+        accepted = true;
+        ++gn.steps;
+        const bool small = (ne.rss - trial.rss) <= 1e-12 * ne.rss;
+        p = std::move(q);
+        ne = std::move(trial);
+        if (small) {
+          gn.settled = true;
+          return gn;
+        }
+      }
+    }
+    if (!accepted) return gn;
+  }
+  return gn;
+}
+
 }  // namespace
 
 double profile_rss(std::span<const double> time_s, std::span<const double> x,
@@ -382,7 +430,7 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
   // 8 P bytes a sample), then Gauss-Newton steps on the whole record, one streaming pass each,
   // polish the estimate to the full-data optimum. The subset keeps >= 4 samples per period.
   std::size_t stride = 1;
-  if (n > kDirectFitSamples) {
+  if (n > kDirectFitSamples && !options.gauss_newton_only) {
     const double fs = static_cast<double>(n - 1) / std::max(grid.tau(n - 1), 1e-300);
     double f_max = options.initial.natural_frequency_hz;
     for (const auto& g : options.extra_modes) f_max = std::max(f_max, g.natural_frequency_hz);
@@ -403,79 +451,69 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
   const std::span<const double> x_fit = stride > 1 ? std::span<const double>(x_s) : x;
   solve_linear(grid_fit, x_fit, layout, p);
 
-  ceres::Problem::Options problem_options;
-  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
-  problem.AddResidualBlock(new DecayCost(grid_fit, x_fit, layout), nullptr, p.data());
-  // Keep every mode within two decades of its start and zeta in [1e-8, 1e3]: the model is
-  // finite there, and a fit that runs into a bound is reported as such.
-  for (int m = 0; m < layout.modes; ++m) {
-    const int b = kPerMode * m;
-    problem.SetParameterLowerBound(p.data(), b, p[static_cast<std::size_t>(b)] - std::log(100.0));
-    problem.SetParameterUpperBound(p.data(), b, p[static_cast<std::size_t>(b)] + std::log(100.0));
-    problem.SetParameterLowerBound(p.data(), b + 1, std::log(1e-8));
-    problem.SetParameterUpperBound(p.data(), b + 1, std::log(1e3));
-  }
-
-  ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  so.max_num_iterations = options.max_iterations;
-  // With bounds, Ceres by default follows every trust-region step with a projected line
-  // search, which costs one more Jacobian a step; the bounds above are far from the optimum
-  // (and the box projection of the step still holds them), so the step is taken as it is.
-  so.max_num_line_search_step_size_iterations = 0;
-  so.function_tolerance = options.function_tolerance;
-  so.gradient_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-14;
-  if (stride > 1) {
-    // The subset's optimum is only the start of the polish on all samples: a few iterations do.
-    so.function_tolerance = std::max(so.function_tolerance, 1e-9);
-    so.parameter_tolerance = 1e-9;
-  }
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-
-  r.converged = summary.termination_type == ceres::CONVERGENCE;
-  r.termination = summary.message;
-  r.iterations = static_cast<int>(summary.iterations.size()) - 1;
   r.residuals = n;
   r.parameters = np;
-  double rss = 2.0 * summary.final_cost;
+  double rss = 0.0;
+  if (!options.gauss_newton_only) {
+    ceres::Problem::Options problem_options;
+    problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    problem.AddResidualBlock(new DecayCost(grid_fit, x_fit, layout), nullptr, p.data());
+    // Keep every mode within two decades of its start and zeta in [1e-8, 1e3]: the model is
+    // finite there, and a fit that runs into a bound is reported as such.
+    for (int m = 0; m < layout.modes; ++m) {
+      const int b = kPerMode * m;
+      problem.SetParameterLowerBound(p.data(), b, p[static_cast<std::size_t>(b)] - std::log(100.0));
+      problem.SetParameterUpperBound(p.data(), b, p[static_cast<std::size_t>(b)] + std::log(100.0));
+      problem.SetParameterLowerBound(p.data(), b + 1, std::log(1e-8));
+      problem.SetParameterUpperBound(p.data(), b + 1, std::log(1e3));
+    }
+
+    ceres::Solver::Options so;
+    so.minimizer_type = ceres::TRUST_REGION;
+    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    // The LM step from the normal equations of a few Jacobi-scaled columns (kept well
+    // conditioned by the damping), cheaper than a QR of the N x P Jacobian (about 0.1 ms of a
+    // 1 ms fit on 4096 samples); the optimum is the cost's, not the linear solver's.
+    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+    so.max_num_iterations = options.max_iterations;
+    // With bounds, Ceres by default follows every trust-region step with a projected line
+    // search, which costs one more Jacobian a step; the bounds above are far from the optimum
+    // (and the box projection of the step still holds them), so the step is taken as it is.
+    so.max_num_line_search_step_size_iterations = 0;
+    so.function_tolerance = options.function_tolerance;
+    so.gradient_tolerance = 1e-16;
+    so.parameter_tolerance = 1e-14;
+    if (stride > 1) {
+      // The subset's optimum is only the start of the polish on all samples: a few iterations do.
+      so.function_tolerance = std::max(so.function_tolerance, 1e-9);
+      so.parameter_tolerance = 1e-9;
+    }
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+
+    r.converged = summary.termination_type == ceres::CONVERGENCE;
+    r.termination = summary.message;
+    r.iterations = static_cast<int>(summary.iterations.size()) - 1;
+    rss = 2.0 * summary.final_cost;
+  }
 
   std::vector<double> cov(np * np, std::numeric_limits<double>::quiet_NaN());
   NormalEquations ne;
-  if (stride > 1) {
+  if (options.gauss_newton_only) {
     ne = accumulate(grid, x, layout, p);
-    for (int it = 0; it < 6; ++it) {
-      const Eigen::VectorXd sc = ne.jtj.diagonal().cwiseSqrt().cwiseMax(1e-300);
-      const Eigen::MatrixXd a = sc.cwiseInverse().asDiagonal() * ne.jtj * sc.cwiseInverse().asDiagonal();
-      const Eigen::VectorXd step = -(sc.cwiseInverse().asDiagonal() *
-                                     a.ldlt().solve(sc.cwiseInverse().asDiagonal() * ne.jtr));
-      if (!step.allFinite()) break;
-      // Done when the remaining step is below a hundredth of a standard error (its length in
-      // the metric J^T J, against the residual variance): no pass is spent to confirm it.
-      const double s2 = ne.rss / static_cast<double>(n - np);
-      if (step.dot(ne.jtj * step) <= 1e-4 * s2) break;
-      double lambda = 1.0;
-      bool accepted = false;
-      for (int k = 0; k < 6 && !accepted; ++k, lambda *= 0.5) {
-        std::vector<double> q = p;
-        for (std::size_t j = 0; j < np; ++j) q[j] += lambda * step[static_cast<Eigen::Index>(j)];
-        NormalEquations trial = accumulate(grid, x, layout, q);
-        if (std::isfinite(trial.rss) && trial.rss <= ne.rss) {
-          accepted = true;
-          const bool small = (ne.rss - trial.rss) <= 1e-12 * ne.rss;
-          p = std::move(q);
-          ne = std::move(trial);
-          if (small) it = 6;
-        }
-      }
-      if (!accepted) break;
-    }
+    const GaussNewton gn = gauss_newton(grid, x, layout, p, ne);
+    rss = ne.rss;
+    r.converged = gn.settled;
+    r.iterations = gn.steps;
+    r.termination = "Gauss-Newton from the start on all " + std::to_string(n) + " samples: " +
+                    (gn.settled ? "the remaining step is below 1 % of a standard error."
+                                : "not settled in " + std::to_string(gn.steps) + " steps.");
+  } else if (stride > 1) {
+    ne = accumulate(grid, x, layout, p);
+    gauss_newton(grid, x, layout, p, ne);
     rss = ne.rss;
     r.termination += " Then Gauss-Newton on all " + std::to_string(n) + " samples (Ceres fitted every " +
                      std::to_string(stride) + "th).";

@@ -557,8 +557,16 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     const Strided b = strided(tw.subspan(split), xw.subspan(split), fs, f_top, 1u << 12);
     // Independent fits: the late part beside the early one.
     std::optional<Expected<DecayFitResult>> late_fit;  // empty if its fit threw: no check
-    std::jthread helper = start_beside([&] { late_fit = fit_free_decay(b.t, b.x, so); });
-    const Expected<DecayFitResult> early = fit_free_decay(a.t, a.x, so);
+    // Gauss-Newton steps from the whole window's optimum settle at once where the frequency
+    // holds (most records); where it drifts they may not, and Ceres' search takes over.
+    const auto part_fit = [&so](const Strided& part) {
+      DecayFitOptions gn = so;
+      gn.gauss_newton_only = true;
+      Expected<DecayFitResult> f = fit_free_decay(part.t, part.x, gn);
+      return f && f->converged ? f : fit_free_decay(part.t, part.x, so);
+    };
+    std::jthread helper = start_beside([&] { late_fit = part_fit(b); });
+    const Expected<DecayFitResult> early = part_fit(a);
     if (helper.joinable()) helper.join();
     if (!(early && late_fit && *late_fit && early->covariance_ok && (*late_fit)->covariance_ok &&
           early->converged && (*late_fit)->converged)) {

@@ -27,6 +27,11 @@ struct DecayFitOptions {
   int max_iterations = 100;
   /// Relative tolerance on the cost change (Ceres function_tolerance).
   double function_tolerance = 1e-15;
+  /// For a start already near the optimum (a refit of part of a record from the whole
+  /// record's optimum): no Ceres trust-region search, only damped Gauss-Newton steps on all
+  /// samples from `initial` (at most six, one pass over the samples a trial). Converged when
+  /// the remaining step is below 1 % of a standard error; otherwise not converged.
+  bool gauss_newton_only = false;
 };
 
 /// One fitted mode.
