@@ -501,9 +501,9 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
   }
 
   std::vector<double> cov(np * np, std::numeric_limits<double>::quiet_NaN());
-  NormalEquations ne;
+  // The normal equations on all samples at p: the polish's start, and the standard errors.
+  NormalEquations ne = accumulate(grid, x, layout, p);
   if (options.gauss_newton_only) {
-    ne = accumulate(grid, x, layout, p);
     const GaussNewton gn = gauss_newton(grid, x, layout, p, ne);
     rss = ne.rss;
     r.converged = gn.settled;
@@ -512,13 +512,10 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
                     (gn.settled ? "the remaining step is below 1 % of a standard error."
                                 : "not settled in " + std::to_string(gn.steps) + " steps.");
   } else if (stride > 1) {
-    ne = accumulate(grid, x, layout, p);
     gauss_newton(grid, x, layout, p, ne);
     rss = ne.rss;
-    r.termination += " Then Gauss-Newton on all " + std::to_string(n) + " samples (Ceres fitted every " +
-                     std::to_string(stride) + "th).";
-  } else {
-    ne = accumulate(grid, x, layout, p);
+    r.termination += " Then Gauss-Newton on all " + std::to_string(n) +
+                     " samples (Ceres fitted every " + std::to_string(stride) + "th).";
   }
   // Standard errors: ceres::Covariance of the linearised problem compressed to P residuals
   // R (p - p_hat) with R^T R = J^T J (R = Lambda^1/2 V^T from J^T J's eigenvectors): the same
