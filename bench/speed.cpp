@@ -108,6 +108,9 @@ struct ChildRun {
   int exit_code = -1;
   double wall_s = kNaN, user_s = kNaN, sys_s = kNaN;
   double max_rss_mb = kNaN;
+  long minor_faults = -1;  // ru_minflt; in best_of: the fewest, and the most in max_faults
+  long max_faults = -1;
+  double median_wall_s = kNaN;  // best_of only: the typical run, where wall_s is the best
   std::string output;  // stdout
 };
 
@@ -134,6 +137,7 @@ ChildRun run_child(const std::vector<std::string>& args, const fs::path& stdout_
   r.sys_s =
       static_cast<double>(ru.ru_stime.tv_sec) + 1e-6 * static_cast<double>(ru.ru_stime.tv_usec);
   r.max_rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;  // KiB -> MiB
+  r.minor_faults = ru.ru_minflt;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.ok = r.exit_code == 0;
   std::ifstream in(stdout_file, std::ios::binary);
@@ -229,6 +233,19 @@ ChildRun best_of(const std::vector<ChildRun>& runs) {
   b.max_rss_mb = min_finite(r);
   b.ok = !runs.empty();
   for (const auto& x : runs) b.ok = b.ok && x.ok;
+  for (const auto& x : runs) {
+    if (x.minor_faults < 0) continue;
+    b.minor_faults = b.minor_faults < 0 ? x.minor_faults : std::min(b.minor_faults, x.minor_faults);
+    b.max_faults = std::max(b.max_faults, x.minor_faults);
+  }
+  std::vector<double> finite;
+  for (double x : w)
+    if (std::isfinite(x)) finite.push_back(x);
+  if (!finite.empty()) {
+    std::sort(finite.begin(), finite.end());
+    const std::size_t m = finite.size() / 2;
+    b.median_wall_s = finite.size() % 2 ? finite[m] : 0.5 * (finite[m - 1] + finite[m]);
+  }
   return b;
 }
 
@@ -539,29 +556,35 @@ int main(int argc, char** argv) {
       "after about "
       "0.7 s and the rest of the record is noise; *hard*: zeta set so that the envelope falls to "
       "30 % at the end "
-      "of the record (it rings through the whole record). Peak RSS: ru_maxrss of the child from "
-      "wait4. CPU: "
-      "user + system time of the child.";
+      "of the record (it rings through the whole record). sdof-id s: the best run, (median): "
+      "the typical one. Peak RSS: ru_maxrss of the child from wait4; page faults: its ru_minflt, "
+      "the fewest and the most over the runs (a first touch of a 4 KiB page costs some "
+      "microseconds here). CPU: user + system time of the child.";
   if (have_pandas)
     md += fmt(" `python3 -c \"import sys, pandas\"` alone takes %.3f s (CPU %.3f s), %.0f MB.",
               import_best.wall_s, import_best.user_s, import_best.max_rss_mb);
   else
     md += " **pandas is not available here: no side-by-side numbers.**";
   md += "\n\n";
-  MarkdownTable t({"N", "case", "file MB", "sdof-id s", "CPU s", "pandas s", "CPU s",
+  MarkdownTable t({"N", "case", "file MB", "sdof-id s", "(median)", "CPU s", "pandas s", "CPU s",
                    "sdof-id / pandas (wall)", "(CPU)", "ns/sample", "peak RSS MB", "RSS / file",
-                   "pandas RSS MB", "check"});
+                   "page faults", "pandas RSS MB", "check"});
   for (const Row& r : rows) {
     const double mb = static_cast<double>(r.c.bytes) / 1e6;
     const std::string check = r.problem.empty() ? fmt("f_n %+.1e, zeta %+.1e", r.cli_fn / kFn - 1.0,
                                                       r.cli_zeta / r.c.zeta - 1.0)
                                                 : "**" + r.problem + "**";
+    const std::string faults = r.sdof.minor_faults < 0 ? "-"
+                               : r.sdof.max_faults == r.sdof.minor_faults
+                                   ? fmt("%ld", r.sdof.minor_faults)
+                                   : fmt("%ld-%ld", r.sdof.minor_faults, r.sdof.max_faults);
     t.add({human_n(r.c.samples), r.c.name, fmt("%.1f", mb), cell(r.sdof.wall_s, "%.3f"),
-           cell(r.sdof.user_s, "%.3f"), cell(r.pandas.wall_s, "%.3f"),
-           cell(r.pandas.user_s, "%.3f"), cell(r.sdof.wall_s / r.pandas.wall_s, "%.2f"),
+           cell(r.sdof.median_wall_s, "%.3f"), cell(r.sdof.user_s, "%.3f"),
+           cell(r.pandas.wall_s, "%.3f"), cell(r.pandas.user_s, "%.3f"),
+           cell(r.sdof.wall_s / r.pandas.wall_s, "%.2f"),
            cell(r.sdof.user_s / r.pandas.user_s, "%.2f"),
            cell(1e9 * r.sdof.wall_s / double(r.c.samples), "%.0f"), cell(r.sdof.max_rss_mb, "%.0f"),
-           cell(r.sdof.max_rss_mb * 1048576.0 / double(r.c.bytes), "%.2f"),
+           cell(r.sdof.max_rss_mb * 1048576.0 / double(r.c.bytes), "%.2f"), faults,
            cell(r.pandas.max_rss_mb, "%.0f"), check});
   }
   md += t.str() + "\n";

@@ -30,7 +30,12 @@ void prepare_heap() noexcept {
   const auto end = reinterpret_cast<std::uintptr_t>(after);
   // The heap did not grow (no brk heap, or no reserve needed): nothing to mark.
   if (!(end > reinterpret_cast<std::uintptr_t>(before) && begin < end)) return;
-  const std::uintptr_t from = (begin + kHugePage - 1) & ~(kHugePage - 1);
+  std::uintptr_t from = (begin + kHugePage - 1) & ~(kHugePage - 1);
+  // malloc wrote the header of the free top just after the block (its size field, within two
+  // words), before the madvise: the 2 MiB that hold it have a 4 KiB page already and can no
+  // longer become one huge page. When that is the first huge page (half the time: where the
+  // heap begins is random), start at the next (measured: 320-330 faults a run instead of 780).
+  if (begin + kMiB + 2 * sizeof(std::size_t) > from) from += kHugePage;
   const std::uintptr_t to = end & ~(kHugePage - 1);
   if (!(to > from)) return;
   madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE);

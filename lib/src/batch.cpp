@@ -128,9 +128,10 @@ constexpr std::size_t kSlots = 16;
 constexpr std::size_t kPathMax = 4096;
 struct TempSlot {
   std::atomic<int> state{0};  // 0 free, 1 being set, 2 in use
-  char path[kPathMax];
+  char path[kPathMax] = {};
 };
-TempSlot g_temp[kSlots];
+// Constant-initialised: zero pages until used (a dynamic initialiser would touch all 16).
+constinit TempSlot g_temp[kSlots];
 
 int register_temp(const std::string& path) {
   if (path.size() >= kPathMax) return -1;
