@@ -758,8 +758,17 @@ struct TargetSummary {
   std::string table_fail, table_all;
 };
 
-// The recommended estimate at SNR >= 20 dB: R <= 1.1 (f_n and zeta), coverage 93-97 %, no outliers.
-TargetSummary targets(const DomainResult& d) {
+// Coverage of an interval that may be wide but not short: at least 93 %.
+Verdict honest_verdict(double c, std::size_t n) {
+  if (!std::isfinite(c) || n == 0) return Verdict::kNA;
+  if (c >= 0.93) return Verdict::kMet;
+  return wilson(c, n).second >= 0.93 ? Verdict::kWithinNoise : Verdict::kNotMet;
+}
+
+// The recommended estimate at SNR >= 20 dB: R <= 1.1 (f_n and zeta), coverage 93-97 %, no
+// outliers. Below 20 dB (`low`): no outliers outside the threshold region (where the bound is at
+// most 10 % of f_n and zeta), and an honest std everywhere (coverage at least 93 %).
+TargetSummary targets(const DomainResult& d, bool low = false) {
   TargetSummary ts;
   std::vector<std::string> h = point_header(d.domain);
   for (const char* c : {"CRLB zeta %", "recommended", "R f_n", "R zeta", "cov f_n % (95 % CI)",
@@ -769,11 +778,14 @@ TargetSummary targets(const DomainResult& d) {
   const std::size_t rec = d.methods.size() - 1;
   for (std::size_t i = 0; i < d.points.size(); ++i) {
     const Point& p = d.points[i];
-    if (p.snr_db < 20) continue;
+    if ((p.snr_db < 20) != low) continue;
     const Stats& s = d.stats[i][rec];
-    const Verdict v = worst({r_verdict(s.r_fn, s.n_ok), r_verdict(s.r_z, s.n_ok),
-                             cov_verdict(s.cov_fn, s.n_cov_fn), cov_verdict(s.cov_z, s.n_cov_z),
-                             s.failures + s.gross == 0 ? Verdict::kMet : Verdict::kNotMet});
+    const Verdict clean = s.failures + s.gross == 0 ? Verdict::kMet : Verdict::kNotMet;
+    const Verdict v =
+        low ? worst({honest_verdict(s.cov_fn, s.n_cov_fn), honest_verdict(s.cov_z, s.n_cov_z),
+                     informative(p) ? clean : Verdict::kMet})
+            : worst({r_verdict(s.r_fn, s.n_ok), r_verdict(s.r_z, s.n_ok),
+                     cov_verdict(s.cov_fn, s.n_cov_fn), cov_verdict(s.cov_z, s.n_cov_z), clean});
     ++ts.points;
     if (v == Verdict::kMet) ++ts.met;
     if (v == Verdict::kWithinNoise) ++ts.noise;
@@ -1117,6 +1129,35 @@ int main(int argc, char** argv) {
     }
     md += fmt("<details><summary>Every %s point at SNR >= 20 dB</summary>\n\n",
               domain_name(d.domain)) +
+          ts.table_all + "\n</details>\n\n";
+  }
+  md += "### Targets below 20 dB SNR (recommended estimate)\n\n";
+  md +=
+      "Targets: no outliers outside the threshold region (points where the bound itself is at most "
+      "10 % of f_n and zeta), and an honest, if wide, standard error: coverage of the 95 % "
+      "interval at least 93 % (refused records report none and do not count; an infinite std "
+      "covers).\n\n";
+  for (const auto& d : results) {
+    const TargetSummary ts = targets(d, true);
+    if (ts.points == 0) continue;
+    md += fmt(
+        "- %s: met at %zu of %zu points below 20 dB; %zu more only within the sampling error; %zu "
+        "not met.\n",
+        d.domain == Domain::kDecay ? "Free decays"
+        : d.domain == Domain::kFrf ? "FRF tables"
+                                   : "Swept sines",
+        ts.met, ts.points, ts.noise, ts.not_met);
+  }
+  md += "\n";
+  for (const auto& d : results) {
+    const TargetSummary ts = targets(d, true);
+    if (ts.points == 0) continue;
+    if (!ts.table_fail.empty()) {
+      md += fmt("Points below 20 dB where a %s target is not plainly met:\n\n",
+                domain_name(d.domain));
+      md += ts.table_fail + "\n";
+    }
+    md += fmt("<details><summary>Every %s point below 20 dB</summary>\n\n", domain_name(d.domain)) +
           ts.table_all + "\n</details>\n\n";
   }
   for (const auto& d : results) {

@@ -41,7 +41,8 @@ if [[ $do_speed == 1 ]]; then
     --svg-dir "$here"
 fi
 
-# Assemble RESULTS.md from the sections (a section not rerun is kept from the last run).
+# Assemble RESULTS.md from the sections: each one rerun now is stamped with when, where and from
+# which commit it ran; a section not rerun is kept, stamp and all, from the current RESULTS.md.
 cpu="$(lscpu 2>/dev/null | sed -n 's/^Model name: *//p' | head -1)"
 mem="$(awk '/MemTotal/ {printf "%.0f GB", $2 / 1048576}' /proc/meminfo)"
 compiler="$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt" | head -1)"
@@ -49,22 +50,37 @@ compiler_version="$("${compiler:-c++}" --version 2>/dev/null | head -1)"
 build_type="$(sed -n 's/^CMAKE_BUILD_TYPE:[A-Z]*=//p' "$build/CMakeCache.txt" | head -1)"
 commit="$(git -C "$repo" rev-parse --short HEAD 2>/dev/null || echo unknown)"
 dirty="$(git -C "$repo" status --porcelain 2>/dev/null | grep -q . && echo ' (with uncommitted changes)' || true)"
+now="$(date -u '+%Y-%m-%d %H:%M UTC')"
+stamp="Run ${now} by \`${command_line}\` on ${cpu:-unknown CPU} ($(nproc) cores), commit ${commit}${dirty}."
+# The section of the file from its HEADING line to the next "## " heading, without trailing
+# blank lines; with a STAMP, that line goes under the heading.
+section_of() {  # section_of FILE HEADING [STAMP]
+  awk -v h="$2" -v stamp="${3:-}" '
+    $0 == h {on = 1; print; if (stamp != "") {print ""; print "_" stamp "_"}; next}
+    on && /^## / {exit}
+    on && $0 == "" {blank++; next}
+    on {for (; blank > 0; blank--) print ""; print}' "$1"
+}
+section() {  # section NAME HEADING RERUN
+  if [[ $3 == 1 ]]; then
+    section_of "$out/$1.md" "$2" "$stamp"
+  elif [[ -f "$here/RESULTS.md" ]]; then
+    section_of "$here/RESULTS.md" "$2"
+  fi
+}
 {
   echo "# sdofid benchmarks"
   echo
   echo "Written by \`bench/run_all.sh\` (bench/accuracy.cpp, bench/speed.cpp); do not edit by hand."
   echo
-  echo "- Command: \`${command_line}\`"
-  echo "- Date: $(date -u '+%Y-%m-%d %H:%M UTC')"
-  echo "- Machine: ${cpu:-unknown CPU}, $(nproc) cores, ${mem}, $(uname -sr)"
-  echo "- Build: ${compiler_version:-unknown compiler}, CMAKE_BUILD_TYPE=${build_type}, commit ${commit}${dirty}"
+  echo "- Last command: \`${command_line}\`, ${now}; each section below says when it was run."
+  echo "- Machine (last command): ${cpu:-unknown CPU}, $(nproc) cores, ${mem}, $(uname -sr)"
+  echo "- Build (last command): ${compiler_version:-unknown compiler}, CMAKE_BUILD_TYPE=${build_type}, commit ${commit}${dirty}"
   echo "- Raw accuracy numbers: bench/accuracy.csv. Plots: bench/accuracy_*.svg, bench/speed_time_per_sample.svg."
   echo
-  for f in accuracy speed; do
-    if [[ -f "$out/$f.md" ]]; then
-      cat "$out/$f.md"
-      echo
-    fi
-  done
-} > "$here/RESULTS.md"
+  section accuracy "## Accuracy" "$do_acc"
+  echo
+  section speed "## Speed and memory" "$do_speed"
+} > "$out/RESULTS.md"
+mv "$out/RESULTS.md" "$here/RESULTS.md"
 echo "wrote $here/RESULTS.md"

@@ -2,6 +2,7 @@
 // f_n, zeta, sample rate, SNR and sensor quantity; refusals of records without a decay.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -254,6 +255,37 @@ TEST(IdentifyDecay, ProfileIntervalAgreesWithTheCurvatureWhenZetaIsDetermined) {
   // The decay rate the record fixes best: the slow exponential's w_n (zeta - sqrt(zeta^2 - 1)).
   EXPECT_NEAR(number_of(e, "decay_rate_per_s"), kTwoPi * 10.0 * (1.5 - std::sqrt(1.25)),
               0.02 * 24.0);
+}
+
+// zeta = 0.001 at 10 dB SNR, 200 cycles: the envelope falls from 1 to 0.28 over the 20 s record
+// and hardly any excursion reaches 4 noise std, let alone 6. The whole ring-down must be fitted:
+// the decay's extent and a quiet pre-trigger are judged by the mean square as well as by single
+// excursions. By excursions alone the window ended after 2-3 s, or began seconds late, in a
+// third of these records, with errors up to 30 times the bound.
+TEST(IdentifyDecay, LightDampingAt10dBIsFittedOverTheWholeRingDown) {
+  for (Quantity q : {Quantity::kDisplacement, Quantity::kVelocity, Quantity::kAcceleration}) {
+    int whole = 0;
+    double worst = 0.0;
+    for (int k = 0; k < 20; ++k) {
+      DecaySimulation s;
+      s.natural_frequency_hz = 10.0;
+      s.damping_ratio = 0.001;
+      s.sample_rate_hz = 200.0;
+      s.samples = 4000;
+      s.quantity = q;
+      s.noise_std = std::pow(10.0, -10.0 / 20.0);
+      s.seed = 1000 + k;
+      const CrlbResult bound = crlb_free_decay(decay_crlb_input(s));
+      ASSERT_TRUE(bound.valid);
+      auto id = identify_free_decay(simulate_free_decay(s), 0);
+      ASSERT_TRUE(id) << id.error().message;
+      whole += id->window_start_s < 1.0 && id->window_end_s > 19.9;
+      worst = std::max({worst, std::abs(id->recommended.damping_ratio - 0.001) / bound.std_zeta,
+                        std::abs(id->recommended.natural_frequency_hz - 10.0) / bound.std_fn_hz});
+    }
+    EXPECT_EQ(whole, 20) << "quantity " << static_cast<int>(q);
+    EXPECT_LT(worst, 5.0) << "quantity " << static_cast<int>(q);
+  }
 }
 
 TEST(IdentifyDecay, MassGivesStiffnessAndDamping) {

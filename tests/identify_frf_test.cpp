@@ -229,6 +229,38 @@ TEST(IdentifyFrf, LowSnrManyLinesIsIdentifiedNearTheBound) {
   EXPECT_GE(covered_zeta, identified * 85 / 100);
 }
 
+// A broad peak at 10 dB: zeta = 0.2 over [0.05, 2.6] f_n (about 25 lines in the half-power
+// band). A noise spike on its top made the raw line-level bandwidth a line or two, the automatic
+// band too narrow to show the resonance, and its F test refuse it (or the fit lose it) in 2-8 %
+// of the tables; the band now comes from the wider of the raw and the 5-line-average bandwidth.
+TEST(IdentifyFrf, BroadPeakAtLowSnrKeepsABandThatShowsIt) {
+  for (FrfModel model : {FrfModel::kAccelerance, FrfModel::kTransmittedForce}) {
+    FrfSimulation sim;
+    sim.natural_frequency_hz = 10.0;
+    sim.damping_ratio = 0.2;
+    sim.model = model;
+    sim.min_frequency_hz = 0.5;
+    sim.max_frequency_hz = 26.0;
+    sim.lines = 161;
+    double peak = 0.0;
+    for (const auto& h : simulate_frf(sim).response) peak = std::max(peak, std::abs(h));
+    sim.noise_std = peak * std::pow(10.0, -10.0 / 20.0);
+    const CrlbResult bound = crlb_frf(frf_crlb_input(sim));
+    IdentifyOptions o;
+    o.model = model;
+    int good = 0;
+    for (int k = 0; k < 50; ++k) {
+      sim.seed = 1 + static_cast<std::uint64_t>(k);
+      auto id = identify_frf(simulate_frf(sim), o);
+      if (!id) continue;
+      const Estimate& e = id->recommended;
+      good += std::abs(e.natural_frequency_hz - 10.0) <= 10.0 * bound.std_fn_hz &&
+              std::abs(e.damping_ratio - 0.2) <= 10.0 * bound.std_zeta;
+    }
+    EXPECT_EQ(good, 50) << to_string(model);
+  }
+}
+
 TEST(IdentifyFrf, UnresolvedHalfPowerBandIsFlaggedButTheFitIsExact) {
   const double fn = 31.4, z = 0.012;
   const FrfRecord rec = make_record(FrfModel::kReceptance, fn, z, 20.0, 45.0, 2 * z * fn / 1.3);

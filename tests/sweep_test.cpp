@@ -563,6 +563,33 @@ TEST(IdentifySweep, FrequencyDomainRoute) {
 // Property test: f_n, zeta, sweep rate and SNR varied over seeds. The time fit's errors
 // stay within the accuracy targets and its standard errors are honest: |error| / std is
 // a unit normal, so about 95 % fall within 2 std and its rms is about 1.
+// At 10 dB output SNR the FRF's lines at the edges of the excited band, where the input is up to
+// 20 dB weaker, carry up to ten times the noise of the others, and there |H| often exceeds the
+// resonance's: the time fit must not be started from there alone. From the largest |H| only, it
+// settled on a resonance of zeta ~ 0 at 53 Hz, beyond the 1-50 Hz sweep, in most such records.
+TEST(IdentifySweep, NoiseAtTheEdgeOfTheExcitedBandIsNoResonance) {
+  for (double zeta : {0.05, 0.2}) {
+    SweepSimulation sim;  // receptance, 1 -> 50 Hz linear in 10 s at 500 Hz
+    sim.natural_frequency_hz = 10.0;
+    sim.damping_ratio = zeta;
+    double peak = 0.0;
+    for (double v : simulate_sweep(sim).channels.at(1).values) peak = std::max(peak, std::abs(v));
+    sim.output_noise_std = peak * std::pow(10.0, -10.0 / 20.0);
+    int covered = 0;
+    for (int k = 0; k < 12; ++k) {
+      sim.seed = 1 + k;
+      auto id = identify_sweep(simulate_sweep(sim), 0, 1, false, IdentifyOptions{});
+      ASSERT_TRUE(id) << "zeta " << zeta << ", seed " << sim.seed << ": " << id.error().message;
+      const Estimate& e = id->recommended;
+      EXPECT_EQ(e.method, "sweep_time_fit");
+      EXPECT_NEAR(e.natural_frequency_hz, 10.0, 0.25) << "zeta " << zeta << ", seed " << sim.seed;
+      EXPECT_NEAR(e.damping_ratio / zeta, 1.0, 0.25) << "zeta " << zeta << ", seed " << sim.seed;
+      covered += std::abs(e.damping_ratio - zeta) <= 1.96 * e.damping_ratio_std;
+    }
+    EXPECT_GE(covered, 9) << "zeta " << zeta;
+  }
+}
+
 TEST(SweepFit, PropertyHonestStandardErrors) {
   std::mt19937_64 rng(20240611);
   std::uniform_real_distribution<double> U(0.0, 1.0);

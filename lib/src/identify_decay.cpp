@@ -329,15 +329,31 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   // pre-trigger, the first crest of a record that starts ringing at once.
   std::size_t k0 = k80;
   // Back from there to the end of the last quiet stretch (a pre-trigger: at least a period,
-  // or 16 samples, all within 4 noise std of the equilibrium); without one, the record start.
+  // or 16 samples, all within 4 noise std of the equilibrium, and their mean square within 6
+  // of its sampling std, sigma^2 sqrt(2 / L), of the noise's: at 10 dB SNR a ringing decay
+  // stays within 4 sigma too); without one, the record start.
   {
     const double quiet = 4.0 * sigma;
     const auto period = static_cast<std::size_t>(std::isfinite(f_dom) ? fs / f_dom : 0.0);
     const std::size_t need = std::max<std::size_t>(16, period);
+    const double quiet_sum_sq = static_cast<double>(need) * sigma * sigma *
+                                (1.0 + 6.0 * std::sqrt(2.0 / static_cast<double>(need)));
     std::size_t run = 0, release = 0;
+    double sum_sq = 0.0;  // over the last `need` samples of the run
     for (std::size_t i = 0; i < k0; ++i) {
-      run = std::abs(dev(i)) < quiet ? run + 1 : 0;
-      if (run >= need) release = i + 1;
+      const double d = dev(i);
+      if (std::abs(d) < quiet) {
+        ++run;
+        sum_sq += d * d;
+        if (run > need) {
+          const double old = dev(i - need);
+          sum_sq -= old * old;
+        }
+      } else {
+        run = 0;
+        sum_sq = 0.0;
+      }
+      if (run >= need && sum_sq <= quiet_sum_sq) release = i + 1;
     }
     k0 = release;
   }
@@ -394,19 +410,35 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
 
   // 5. Half-cycle peaks and log decrement, on a signal isolated around the dominant mode when
   //    other modes or strong noise would corrupt the peaks.
-  //    Only over the decay's extent: up to the last stretch of about a period whose largest
-  //    excursion exceeds 6 noise std (noise alone practically never does), and three times as
-  //    far again, so that a long record whose decay ends early costs no more than its decay.
+  //    Only over the decay's extent: up to the last stretch that noise alone practically never
+  //    makes, and three times as far again, so that a long record whose decay ends early costs
+  //    no more than its decay. A stretch of about a period whose largest excursion exceeds 6
+  //    noise std, or one of 8 periods whose mean square exceeds the noise's sigma^2 by 6 of its
+  //    sampling std sigma^2 sqrt(2 / L) (L samples): this one finds a decay down to an amplitude
+  //    of about 1.2 sigma, where at 10 dB SNR no single excursion reaches 6 sigma.
   std::size_t k_search = n;
   if (sigma > 0.0) {
     const std::size_t block =
         std::max<std::size_t>(16, std::isfinite(f_dom) ? static_cast<std::size_t>(fs / f_dom) : 16);
     std::size_t last = k0;
+    double sum_sq = 0.0;
+    std::size_t in_sum = 0;
     for (std::size_t b = k0; b < n; b += block) {
       const std::size_t e = std::min(n, b + block);
       double m = 0.0;
-      for (std::size_t i = b; i < e; ++i) m = std::max(m, std::abs(dev(i)));
+      for (std::size_t i = b; i < e; ++i) {
+        const double d = dev(i);
+        m = std::max(m, std::abs(d));
+        sum_sq += d * d;
+      }
+      in_sum += e - b;
       if (m > 6.0 * sigma) last = e;
+      if (in_sum >= 8 * block || e == n) {
+        const double len = static_cast<double>(in_sum);
+        if (sum_sq / len > sigma * sigma * (1.0 + 6.0 * std::sqrt(2.0 / len))) last = e;
+        sum_sq = 0.0;
+        in_sum = 0;
+      }
     }
     k_search = std::min(n, last + 3 * (last - k0) + 4 * block);
   }
@@ -434,11 +466,15 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   peaks.erase(weak, peaks.end());
   Expected<LogDecrementResult> ld = log_decrement(peaks);
 
-  // 6. End of the decay: where the envelope falls to a fraction of the noise.
+  // 6. End of the decay: where the envelope falls to a fraction of the noise, at the slowest
+  //    decay the peaks allow (their regression's rate less two std): a window cut short loses
+  //    information, a long one costs only time.
   std::size_t k_end = n;
-  if (ld && ld->damping_ratio_regression > 0.0 && sigma > 0.0) {
+  if (ld && ld->damping_ratio_regression - 2.0 * ld->damping_ratio_regression_std > 0.0 &&
+      sigma > 0.0) {
     const double a_last = ld->peak_value.back();
-    const double alpha = ld->delta_regression * ld->damped_frequency_hz;  // zeta w_n = delta f_d
+    const double alpha = (ld->delta_regression - 2.0 * ld->delta_regression_std) *
+                         ld->damped_frequency_hz;  // zeta w_n = delta f_d
     const double t_env = ld->peak_time_s.back() + std::log(std::max(a_last / (0.3 * sigma), 1.0)) / alpha;
     if (t_env < t_all[n - 1]) {
       k_end = static_cast<std::size_t>(std::lower_bound(t_all.begin(), t_all.end(), t_env) - t_all.begin());

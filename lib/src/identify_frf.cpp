@@ -238,12 +238,24 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
         src);
 
   if (!options.band) {
-    // Peak +- 4 line-level half-power bandwidths, at least +- 15 lines, cut at other peaks.
+    // Peak +- 4 line-level half-power bandwidths, at least +- 15 lines, cut at other peaks. The
+    // bandwidth is that of |H| or of its 5-line average, whichever is wider: at low SNR a noise
+    // spike on the top of a broad peak would make the raw one a line or two, the band too narrow
+    // to show the resonance (and its F test fail).
     const std::size_t k = main_peak.line;
-    const double level = mag[k] / std::sqrt(2.0);
-    std::size_t l = k, r = k;
+    const auto smoothed = [&](std::size_t j) {
+      const std::size_t a = std::max(first, j >= 2 ? j - 2 : 0), b = std::min(last, j + 3);
+      double sum = 0.0;
+      for (std::size_t i = a; i < b; ++i) sum += mag[i];
+      return sum / static_cast<double>(b - a);
+    };
+    const double level = mag[k] / std::sqrt(2.0), smooth_level = smoothed(k) / std::sqrt(2.0);
+    std::size_t l = k, r = k, sl = k, sr = k;
     while (l > first && mag[l] > level) --l;
     while (r + 1 < last && mag[r] > level) ++r;
+    while (sl > first && smoothed(sl) > smooth_level) --sl;
+    while (sr + 1 < last && smoothed(sr) > smooth_level) ++sr;
+    if (sr - sl > r - l) l = sl, r = sr;
     const double spacing =
         (frf.frequency_hz[std::min(k + 1, last - 1)] - frf.frequency_hz[k > first ? k - 1 : k]) /
         static_cast<double>(std::min(k + 1, last - 1) - (k > first ? k - 1 : k));

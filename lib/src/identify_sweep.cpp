@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <exception>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,9 +31,10 @@ std::string channel_label(const TimeRecord& r, std::size_t i) {
   return c.name.empty() ? "column " + std::to_string(c.file_column) : c.name;
 }
 
-// A crude start when identify_frf gives none: the largest |H| (5-line average) and the half-power
-// width around it (THEORY.md section 5, eq. 105), clipped to a sane range.
-std::pair<double, double> peak_start(const FrfRecord& frf) {
+// A crude start when identify_frf gives none: the largest |H| (5-line average), each line weighted
+// by `weight` when given, and the half-power width of |H| around it (THEORY.md section 5, eq.
+// 105), clipped to a sane range.
+std::pair<double, double> peak_start(const FrfRecord& frf, std::span<const double> weight = {}) {
   const std::size_t n = frf.size();
   std::vector<double> mag(n, 0.0);
   for (std::size_t k = 0; k < n; ++k) {
@@ -43,8 +45,12 @@ std::pair<double, double> peak_start(const FrfRecord& frf) {
     }
     mag[k] = s / c;
   }
-  const std::size_t kp =
-      static_cast<std::size_t>(std::max_element(mag.begin(), mag.end()) - mag.begin());
+  std::size_t kp = 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    const double wk = weight.size() == n ? weight[k] : 1.0,
+                 wp = weight.size() == n ? weight[kp] : 1.0;
+    if (mag[k] * wk > mag[kp] * wp) kp = k;
+  }
   const double level = mag[kp] / std::sqrt(2.0);
   std::size_t lo = kp, hi = kp;
   while (lo > 0 && mag[lo] > level) --lo;
@@ -278,14 +284,28 @@ Expected<Identification> identify_sweep_impl(const TimeRecord& record, std::size
     starts.emplace_back(frf_id->recommended.natural_frequency_hz,
                         std::clamp(frf_id->recommended.damping_ratio, 1e-4, 2.0));
   }
-  starts.push_back(peak_start(est->frf));
+  // Fallbacks: the largest |H|, and the line where H stands out most from the noise, the
+  // largest |H| sqrt(S_xx) (the output's amplitude): near the edges of the excited band the
+  // input is weak and output noise over it makes |H| large (at 10 dB SNR often larger than the
+  // resonance).
+  std::vector<double> input_amplitude(est->input_power.size());
+  for (std::size_t k = 0; k < input_amplitude.size(); ++k) {
+    input_amplitude[k] = std::sqrt(std::max(0.0, est->input_power[k]));
+  }
+  for (const auto& start : {peak_start(est->frf, input_amplitude), peak_start(est->frf)}) {
+    const bool seen = std::any_of(starts.begin(), starts.end(), [&](const auto& s) {
+      return std::abs(s.first - start.first) <= 0.01 * start.first;
+    });
+    if (!seen) starts.push_back(start);
+  }
 
   std::optional<SweepFitResult> best;
   std::string fit_failure;
   bool fit_outside_band = false;
+  // Every distinct start is tried and the best fit kept: the time-domain likelihood decides
+  // where the FRF route and the peaks disagree (a narrow noise peak at the edge of the band
+  // can pass for a resonance there too).
   for (const auto& [f0, z0] : starts) {
-    // The FRF route's start is enough when its fit converged (the peak start is a fallback).
-    if (best && best->quality.converged) break;
     SweepFitOptions so;
     so.model = options.model;
     so.initial_natural_frequency_hz = std::min(f0, 0.49 * fs);
@@ -335,7 +355,7 @@ Expected<Identification> identify_sweep_impl(const TimeRecord& record, std::size
   id.estimates.insert(id.estimates.end(), frf_estimates.begin(), frf_estimates.end());
   if (frf_error) {
     warnings.push_back("the FRF route gave no estimate (" + frf_error->message +
-                       "); the time fit was started from the FRF's peak");
+                       "); the time fit was started from the FRF's peaks");
   } else {
     const Estimate& fr = frf_id->recommended;
     const double dfn = std::abs(fr.natural_frequency_hz - te.natural_frequency_hz);

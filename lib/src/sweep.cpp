@@ -301,6 +301,7 @@ Expected<FrfEstimate> estimate_frf(std::span<const double> input, std::span<cons
   for (std::size_t k = lo; k <= hi; ++k) {
     frf.frequency_hz.push_back(static_cast<double>(k) * est.frequency_resolution_hz);
     frf.response.push_back(est.estimator == FrfEstimator::kH2 ? h2_at(k) : h1_at(k));
+    est.input_power.push_back(sxx_band[k]);
     if (!one_block) {
       const double den = sxx[k] * syy[k];
       frf.coherence.push_back(den > 0.0 ? std::clamp(std::norm(sxy[k]) / den, 0.0, 1.0) : 0.0);

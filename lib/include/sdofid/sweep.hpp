@@ -78,6 +78,10 @@ struct FrfEstimateOptions {
 /// An FRF estimated from input/output time series.
 struct FrfEstimate {
   FrfRecord frf;                               ///< lines inside the excited band, with coherence
+  /// The input's power spectrum S_xx on the lines of `frf` (arbitrary scale), smoothed as for
+  /// the excited band. Output noise of density N_y puts a variance N_y / S_xx on each line of
+  /// H: |H|^2 S_xx (the output power) says where H stands out of its noise.
+  std::vector<double> input_power;
   Band excited_band;                           ///< [lowest, highest] excited line, Hz
   FrfEstimator estimator = FrfEstimator::kH1;  ///< the one used (never kAuto)
   SpectralWindow window = SpectralWindow::kRectangular;
