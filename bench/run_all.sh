@@ -28,6 +28,9 @@ while [[ $# -gt 0 ]]; do
   shift
 done
 
+# The commit, and whether the tree differs from it, before the benchmarks rewrite their outputs.
+commit="$(git -C "$repo" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+dirty="$(git -C "$repo" status --porcelain 2>/dev/null | grep -q . && echo ' (with uncommitted changes)' || true)"
 cmake --build "$build" -j"${BUILD_JOBS:-1}" --target sdof-id bench_accuracy bench_speed
 out="$build/bench/results"
 mkdir -p "$out"
@@ -48,8 +51,6 @@ mem="$(awk '/MemTotal/ {printf "%.0f GB", $2 / 1048576}' /proc/meminfo)"
 compiler="$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt" | head -1)"
 compiler_version="$("${compiler:-c++}" --version 2>/dev/null | head -1)"
 build_type="$(sed -n 's/^CMAKE_BUILD_TYPE:[A-Z]*=//p' "$build/CMakeCache.txt" | head -1)"
-commit="$(git -C "$repo" rev-parse --short HEAD 2>/dev/null || echo unknown)"
-dirty="$(git -C "$repo" status --porcelain 2>/dev/null | grep -q . && echo ' (with uncommitted changes)' || true)"
 now="$(date -u '+%Y-%m-%d %H:%M UTC')"
 stamp="Run ${now} by \`${command_line}\` on ${cpu:-unknown CPU} ($(nproc) cores), commit ${commit}${dirty}."
 # The section of the file from its HEADING line to the next "## " heading, without trailing
