@@ -31,9 +31,9 @@ std::string channel_label(const TimeRecord& r, std::size_t i) {
   return c.name.empty() ? "column " + std::to_string(c.file_column) : c.name;
 }
 
-// A crude start when identify_frf gives none: the largest |H| (5-line average), each line weighted
-// by `weight` when given, and the half-power width of |H| around it (THEORY.md section 5, eq.
-// 105), clipped to a sane range.
+// A crude start for the time fit, beside identify_frf's: the largest |H| (5-line average), each
+// line weighted by `weight` when given, and the half-power width of |H| around it (THEORY.md
+// section 5, eq. 105), clipped to a sane range.
 std::pair<double, double> peak_start(const FrfRecord& frf, std::span<const double> weight = {}) {
   const std::size_t n = frf.size();
   std::vector<double> mag(n, 0.0);
