@@ -230,9 +230,12 @@ TEST(IdentifyFrf, LowSnrManyLinesIsIdentifiedNearTheBound) {
 }
 
 // A broad peak at 10 dB: zeta = 0.2 over [0.05, 2.6] f_n (about 25 lines in the half-power
-// band). A noise spike on its top made the raw line-level bandwidth a line or two, the automatic
-// band too narrow to show the resonance, and its F test refuse it (or the fit lose it) in 2-8 %
-// of the tables; the band now comes from the wider of the raw and the 5-line-average bandwidth.
+// band). A noise spike on its top makes the line-level half-power width a line or two: the
+// automatic band became too narrow to show the resonance (its F test refused it, or the fit lost
+// it, in 2-8 % of the tables), and the start too narrow for the fit's start search (one table
+// gave f_n = 0.25 Hz). The band now comes from the wider of the raw and the 5-line-average width,
+// and the fit is also started from the latter. No table may give a wrong answer; a few may still
+// be refused.
 TEST(IdentifyFrf, BroadPeakAtLowSnrKeepsABandThatShowsIt) {
   for (FrfModel model : {FrfModel::kAccelerance, FrfModel::kTransmittedForce}) {
     FrfSimulation sim;
@@ -248,16 +251,20 @@ TEST(IdentifyFrf, BroadPeakAtLowSnrKeepsABandThatShowsIt) {
     const CrlbResult bound = crlb_frf(frf_crlb_input(sim));
     IdentifyOptions o;
     o.model = model;
-    int good = 0;
-    for (int k = 0; k < 50; ++k) {
+    int wrong = 0, refused = 0;
+    for (int k = 0; k < 100; ++k) {
       sim.seed = 1 + static_cast<std::uint64_t>(k);
       auto id = identify_frf(simulate_frf(sim), o);
-      if (!id) continue;
+      if (!id) {
+        ++refused;
+        continue;
+      }
       const Estimate& e = id->recommended;
-      good += std::abs(e.natural_frequency_hz - 10.0) <= 10.0 * bound.std_fn_hz &&
-              std::abs(e.damping_ratio - 0.2) <= 10.0 * bound.std_zeta;
+      wrong += !(std::abs(e.natural_frequency_hz - 10.0) <= 10.0 * bound.std_fn_hz &&
+                 std::abs(e.damping_ratio - 0.2) <= 10.0 * bound.std_zeta);
     }
-    EXPECT_EQ(good, 50) << to_string(model);
+    EXPECT_EQ(wrong, 0) << to_string(model);
+    EXPECT_LE(refused, 2) << to_string(model);
   }
 }
 

@@ -379,6 +379,33 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
   fo.magnitude_only = !frf.has_phase;
   fo.max_iterations = options.max_iterations;
   auto fit = fit_frf(f_band, h_band, sig, fo);
+  {
+    // The half-power start reads |H| line by line: at low SNR a noise spike on a broad peak
+    // makes it a narrow one, beyond the reach of the fit's start search. Where the 5-line
+    // average of |H| says otherwise (a width 2x off), the fit from there too; the better stays.
+    std::vector<double> avg(last - first);
+    for (std::size_t j = first; j < last; ++j) {
+      const std::size_t a = std::max(first, j >= 2 ? j - 2 : 0), b = std::min(last, j + 3);
+      double sum = 0.0;
+      for (std::size_t i = a; i < b; ++i) sum += mag[i];
+      avg[j - first] = sum / static_cast<double>(b - a);
+    }
+    const std::size_t kp =
+        static_cast<std::size_t>(std::max_element(avg.begin(), avg.end()) - avg.begin());
+    const double level = avg[kp] / std::sqrt(2.0);
+    std::size_t l = kp, r = kp;
+    while (l > 0 && avg[l] > level) --l;
+    while (r + 1 < avg.size() && avg[r] > level) ++r;
+    const double fs_hz = f_band[kp];
+    const double zs = std::clamp((f_band[r] - f_band[l]) / (2.0 * fs_hz), 1e-6, 1.0);
+    if (zs > 2.0 * start_zeta || zs < 0.5 * start_zeta) {
+      FrfFitOptions so = fo;
+      so.initial_natural_frequency_hz = fs_hz;
+      so.initial_damping_ratio = zs;
+      auto other = fit_frf(f_band, h_band, sig, so);
+      if (other && (!fit || other->weighted_cost < fit->weighted_cost)) fit = std::move(other);
+    }
+  }
   if (fit && frf.has_phase) {
     FrfFitOptions co = fo;
     co.conjugate = true;
