@@ -572,8 +572,9 @@ TEST(IdentifySweep, NoiseAtTheEdgeOfTheExcitedBandIsNoResonance) {
     SweepSimulation sim;  // receptance, 1 -> 50 Hz linear in 10 s at 500 Hz
     sim.natural_frequency_hz = 10.0;
     sim.damping_ratio = zeta;
+    const TimeRecord clean = simulate_sweep(sim);
     double peak = 0.0;
-    for (double v : simulate_sweep(sim).channels.at(1).values) peak = std::max(peak, std::abs(v));
+    for (double v : clean.channels.at(1).values) peak = std::max(peak, std::abs(v));
     sim.output_noise_std = peak * std::pow(10.0, -10.0 / 20.0);
     int covered = 0;
     for (int k = 0; k < 12; ++k) {
