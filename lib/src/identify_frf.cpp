@@ -30,6 +30,30 @@ namespace {
 
 using Complex = std::complex<double>;
 
+// v averaged over 5 lines (fewer at the ends of [first, last)), at the lines of [first, last).
+std::vector<double> five_line_average(const std::vector<double>& v, std::size_t first,
+                                      std::size_t last) {
+  std::vector<double> avg(v.size(), 0.0);
+  for (std::size_t j = first; j < last; ++j) {
+    const std::size_t a = std::max(first, j >= 2 ? j - 2 : 0), b = std::min(last, j + 3);
+    double sum = 0.0;
+    for (std::size_t i = a; i < b; ++i) sum += v[i];
+    avg[j] = sum / static_cast<double>(b - a);
+  }
+  return avg;
+}
+
+// The first lines l <= k <= r (within [first, last)) where v falls to v[k] / sqrt(2) or below:
+// the line-level half-power band around k.
+std::pair<std::size_t, std::size_t> half_power_lines(const std::vector<double>& v, std::size_t k,
+                                                     std::size_t first, std::size_t last) {
+  const double level = v[k] / std::sqrt(2.0);
+  std::size_t l = k, r = k;
+  while (l > first && v[l] > level) --l;
+  while (r + 1 < last && v[r] > level) ++r;
+  return {l, r};
+}
+
 constexpr std::size_t kMinLines = 7;          // fewer lines in the band: refused
 constexpr double kBandHalfWidths = 4.0;       // automatic band: peak +- 4 bandwidths ...
 constexpr std::size_t kMinHalfLines = 15;     // ... and at least +- 15 lines
@@ -243,18 +267,8 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
     // spike on the top of a broad peak would make the raw one a line or two, the band too narrow
     // to show the resonance (and its F test fail).
     const std::size_t k = main_peak.line;
-    const auto smoothed = [&](std::size_t j) {
-      const std::size_t a = std::max(first, j >= 2 ? j - 2 : 0), b = std::min(last, j + 3);
-      double sum = 0.0;
-      for (std::size_t i = a; i < b; ++i) sum += mag[i];
-      return sum / static_cast<double>(b - a);
-    };
-    const double level = mag[k] / std::sqrt(2.0), smooth_level = smoothed(k) / std::sqrt(2.0);
-    std::size_t l = k, r = k, sl = k, sr = k;
-    while (l > first && mag[l] > level) --l;
-    while (r + 1 < last && mag[r] > level) ++r;
-    while (sl > first && smoothed(sl) > smooth_level) --sl;
-    while (sr + 1 < last && smoothed(sr) > smooth_level) ++sr;
+    auto [l, r] = half_power_lines(mag, k, first, last);
+    const auto [sl, sr] = half_power_lines(five_line_average(mag, first, last), k, first, last);
     if (sr - sl > r - l) l = sl, r = sr;
     const double spacing =
         (frf.frequency_hz[std::min(k + 1, last - 1)] - frf.frequency_hz[k > first ? k - 1 : k]) /
@@ -358,11 +372,7 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
   }
   if (!(start_zeta > 0.0)) {
     // A line-level bandwidth, at least one line wide.
-    const std::size_t k = peak.line;
-    const double level = mag[k] / std::sqrt(2.0);
-    std::size_t l = k, r = k;
-    while (l > first && mag[l] > level) --l;
-    while (r + 1 < last && mag[r] > level) ++r;
+    const auto [l, r] = half_power_lines(mag, peak.line, first, last);
     start_zeta = std::max(frf.frequency_hz[r] - frf.frequency_hz[l], 1e-9) / (2.0 * start_fn);
   }
   start_zeta = std::clamp(start_zeta, 1e-6, 1.0);
@@ -383,21 +393,14 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
     // The half-power start reads |H| line by line: at low SNR a noise spike on a broad peak
     // makes it a narrow one, beyond the reach of the fit's start search. Where the 5-line
     // average of |H| says otherwise (a width 2x off), the fit from there too; the better stays.
-    std::vector<double> avg(last - first);
-    for (std::size_t j = first; j < last; ++j) {
-      const std::size_t a = std::max(first, j >= 2 ? j - 2 : 0), b = std::min(last, j + 3);
-      double sum = 0.0;
-      for (std::size_t i = a; i < b; ++i) sum += mag[i];
-      avg[j - first] = sum / static_cast<double>(b - a);
-    }
-    const std::size_t kp =
-        static_cast<std::size_t>(std::max_element(avg.begin(), avg.end()) - avg.begin());
-    const double level = avg[kp] / std::sqrt(2.0);
-    std::size_t l = kp, r = kp;
-    while (l > 0 && avg[l] > level) --l;
-    while (r + 1 < avg.size() && avg[r] > level) ++r;
-    const double fs_hz = f_band[kp];
-    const double zs = std::clamp((f_band[r] - f_band[l]) / (2.0 * fs_hz), 1e-6, 1.0);
+    const std::vector<double> avg = five_line_average(mag, first, last);
+    const auto top = std::max_element(avg.begin() + static_cast<std::ptrdiff_t>(first),
+                                      avg.begin() + static_cast<std::ptrdiff_t>(last));
+    const auto kp = static_cast<std::size_t>(top - avg.begin());
+    const auto [l, r] = half_power_lines(avg, kp, first, last);
+    const double fs_hz = frf.frequency_hz[kp];
+    const double zs =
+        std::clamp((frf.frequency_hz[r] - frf.frequency_hz[l]) / (2.0 * fs_hz), 1e-6, 1.0);
     if (zs > 2.0 * start_zeta || zs < 0.5 * start_zeta) {
       FrfFitOptions so = fo;
       so.initial_natural_frequency_hz = fs_hz;
