@@ -229,42 +229,118 @@ TEST(IdentifyFrf, LowSnrManyLinesIsIdentifiedNearTheBound) {
   EXPECT_GE(covered_zeta, identified * 85 / 100);
 }
 
-// A broad peak at 10 dB: zeta = 0.2 over [0.05, 2.6] f_n (about 25 lines in the half-power
-// band). A noise spike on its top makes the line-level half-power width a line or two: the
-// automatic band became too narrow to show the resonance (its F test refused it, or the fit lost
-// it, in 2-8 % of the tables), and the start too narrow for the fit's start search (one table
-// gave f_n = 0.25 Hz). The band now comes from the wider of the raw and the 5-line-average width,
-// and the fit is also started from the latter. No table may give a wrong answer; a few may still
-// be refused.
+// Identifies `tables` broad peaks at 10 dB SNR (zeta = 0.2 over [0.05, 2.6] f_n, 161 lines,
+// about 25 in the half-power band), seeds from first_seed on.
+struct BroadPeakCounts {
+  int wrong = 0;  // beyond 10 bounds of the truth
+  int refused = 0;
+  int second_look = 0;  // identified with the band chosen past a noise spike
+};
+BroadPeakCounts identify_broad_peaks_at_10db(FrfModel model, std::uint64_t first_seed, int tables) {
+  FrfSimulation sim;
+  sim.natural_frequency_hz = 10.0;
+  sim.damping_ratio = 0.2;
+  sim.model = model;
+  sim.min_frequency_hz = 0.5;
+  sim.max_frequency_hz = 26.0;
+  sim.lines = 161;
+  double peak = 0.0;
+  for (const auto& h : simulate_frf(sim).response) peak = std::max(peak, std::abs(h));
+  sim.noise_std = peak * std::pow(10.0, -10.0 / 20.0);
+  const CrlbResult bound = crlb_frf(frf_crlb_input(sim));
+  IdentifyOptions o;
+  o.model = model;
+  BroadPeakCounts c;
+  for (int k = 0; k < tables; ++k) {
+    sim.seed = first_seed + static_cast<std::uint64_t>(k);
+    auto id = identify_frf(simulate_frf(sim), o);
+    if (!id) {
+      ++c.refused;
+      continue;
+    }
+    c.second_look += has_warning(*id, "the band around the highest line of |H| showed no");
+    const Estimate& e = id->recommended;
+    c.wrong += !(std::abs(e.natural_frequency_hz - 10.0) <= 10.0 * bound.std_fn_hz &&
+                 std::abs(e.damping_ratio - 0.2) <= 10.0 * bound.std_zeta);
+  }
+  return c;
+}
+
+// A noise spike on the top of a broad peak makes the line-level half-power width a line or
+// two: the automatic band became too narrow to show the resonance (its F test refused it, or the
+// fit lost it, in 2-8 % of the tables), and the start too narrow for the fit's start search (one
+// table gave f_n = 0.25 Hz). The band now comes from the wider of the raw and the 5-line-average
+// width, and the fit is also started from the latter. No table may give a wrong answer.
 TEST(IdentifyFrf, BroadPeakAtLowSnrKeepsABandThatShowsIt) {
   for (FrfModel model : {FrfModel::kAccelerance, FrfModel::kTransmittedForce}) {
-    FrfSimulation sim;
-    sim.natural_frequency_hz = 10.0;
-    sim.damping_ratio = 0.2;
-    sim.model = model;
-    sim.min_frequency_hz = 0.5;
-    sim.max_frequency_hz = 26.0;
-    sim.lines = 161;
-    double peak = 0.0;
-    for (const auto& h : simulate_frf(sim).response) peak = std::max(peak, std::abs(h));
-    sim.noise_std = peak * std::pow(10.0, -10.0 / 20.0);
-    const CrlbResult bound = crlb_frf(frf_crlb_input(sim));
-    IdentifyOptions o;
-    o.model = model;
-    int wrong = 0, refused = 0;
-    for (int k = 0; k < 100; ++k) {
-      sim.seed = 1 + static_cast<std::uint64_t>(k);
-      auto id = identify_frf(simulate_frf(sim), o);
-      if (!id) {
-        ++refused;
+    const BroadPeakCounts c = identify_broad_peaks_at_10db(model, 1, 100);
+    EXPECT_EQ(c.wrong, 0) << to_string(model);
+    EXPECT_LE(c.refused, 2) << to_string(model);
+  }
+}
+
+// The same broad peaks, 250 tables of each of three models whose |H| does not fall away from the
+// peak: in 0.6-0.8 % of them the highest line is a noise spike on the floor or on the top of the
+// peak, and the band around it held no resonance (refused by the F test, or |H| highest at its
+// edge). The band is then chosen from the 5-line average of |H|, then it is the whole table:
+// none may be refused or wrong, and each second look says so.
+TEST(IdentifyFrf, NoiseSpikeThatMisplacesTheBandIsLookedPast) {
+  for (FrfModel model :
+       {FrfModel::kEccentricMass, FrfModel::kTransmittedForce, FrfModel::kAccelerance}) {
+    const BroadPeakCounts c = identify_broad_peaks_at_10db(model, 1000, 250);
+    EXPECT_EQ(c.wrong, 0) << to_string(model);
+    EXPECT_EQ(c.refused, 0) << to_string(model);
+    EXPECT_GE(c.second_look, 1) << to_string(model);
+  }
+}
+
+// Complex noise alone, 161 or 1000 lines: the F test counts the fitted resonance's parameters
+// but not that f_n was free to settle on the highest of the lines, and a narrow resonance fits
+// one line (2 % and 6 % of such tables were "identified"; 0.15 % and 0.3 % now). An unresolved
+// fit must now rise above the noise more than the largest of the band's noise lines does but
+// once in 100.
+TEST(IdentifyFrf, ComplexNoiseAloneIsRefused) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n01;
+  for (const int lines : {161, 1000}) {
+    const int tables = lines == 161 ? 400 : 20;
+    int identified = 0, spikes = 0;
+    for (int k = 0; k < tables; ++k) {
+      FrfRecord rec;
+      rec.name = "H";
+      for (int j = 0; j < lines; ++j) {
+        rec.frequency_hz.push_back(1.0 + 0.1 * j);
+        rec.response.emplace_back(n01(rng), n01(rng));
+      }
+      auto id = identify_frf(rec, {});
+      if (id) {
+        ++identified;
         continue;
       }
-      const Estimate& e = id->recommended;
-      wrong += !(std::abs(e.natural_frequency_hz - 10.0) <= 10.0 * bound.std_fn_hz &&
-                 std::abs(e.damping_ratio - 0.2) <= 10.0 * bound.std_zeta);
+      EXPECT_EQ(id.error().code, ErrorCode::kNotIdentifiable) << id.error().message;
+      spikes += id.error().message.find("a noise spike?") != std::string::npos;
     }
-    EXPECT_EQ(wrong, 0) << to_string(model);
-    EXPECT_LE(refused, 2) << to_string(model);
+    EXPECT_LE(identified, lines == 161 ? 3 : 1) << lines << " lines";
+    if (lines == 161) {
+      EXPECT_GE(spikes, 1);
+    }
+  }
+}
+
+// An unresolved peak (half-power band 0.4 lines) 200 noise std high is no noise spike.
+TEST(IdentifyFrf, UnresolvedPeakFarAboveTheNoiseIsIdentified) {
+  const double fn = 31.4, z = 0.002;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    FrfRecord rec = make_record(FrfModel::kReceptance, fn, z, 20.0, 45.0, 2 * z * fn / 0.4);
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> n01;
+    double peak = 0.0;
+    for (const Complex& h : rec.response) peak = std::max(peak, std::abs(h));
+    for (Complex& h : rec.response) h += 0.005 * peak * Complex(n01(rng), n01(rng));
+    auto id = identify_frf(rec, {});
+    ASSERT_TRUE(id.has_value()) << seed << ": " << id.error().message;
+    EXPECT_TRUE(has_warning(*id, "the fitted half-power band spans only")) << seed;
+    EXPECT_NEAR(id->recommended.natural_frequency_hz, fn, 0.01 * fn) << seed;
   }
 }
 

@@ -60,6 +60,7 @@ constexpr std::size_t kMinHalfLines = 15;     // ... and at least +- 15 lines
 constexpr double kMinPeakToBase = 1.1;        // a resonance rises 10 % above its bases ...
 constexpr double kMinProminenceSigmas = 3.0;  // ... and 3 noise std above the higher base;
 constexpr double kMinResonanceF = 20.0;       // then the fit must explain it (F ratio)
+constexpr double kSpikeFalseAlarm = 0.01;     // an unresolved peak: P(noise spike this high)
 constexpr double kPhaseWarningDeg = 45.0;     // |arg G| beyond this: model phase disagrees
 constexpr double kLowCoherence = 0.6;
 
@@ -153,15 +154,29 @@ Estimate make_estimate(std::string method, double fn, double zeta) {
   return e;
 }
 
+// The fitted half-power band 2 zeta f_n in line spacings at f_n.
+double fitted_half_power_lines(const FrfFitResult& r, std::span<const double> f_band) {
+  const auto it = std::lower_bound(f_band.begin(), f_band.end(), r.natural_frequency_hz);
+  const std::size_t j =
+      std::clamp<std::size_t>(static_cast<std::size_t>(it - f_band.begin()), 1, f_band.size() - 1);
+  return 2.0 * r.damping_ratio * r.natural_frequency_hz / (f_band[j] - f_band[j - 1]);
+}
+
 double bic(const FrfFitResult& r) {
   const double m = static_cast<double>(r.residuals);
   return m * std::log(std::max(r.weighted_cost, 1e-300) / m) +
          static_cast<double>(r.parameters) * std::log(m);
 }
 
-}  // namespace
+// How the band is chosen without options.band: around the peak (and bandwidth) of |H|, or of
+// its 5-line average; or the whole table.
+enum class AutoBand { kHighestLine, kFiveLineAverage, kWholeTable };
 
-Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOptions& options) {
+// identify_frf with the automatic band chosen by `how`; `band_refused` says whether an error is
+// the band's: |H| largest at its edge, or a fit that explains too little of it (F test).
+Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOptions& options,
+                                         AutoBand how, bool& band_refused) {
+  band_refused = false;
   const std::string& src = frf.source;
   const std::size_t n = frf.size();
   if (n == 0) return make_error(ErrorCode::kMalformedInput, "the FRF has no lines", src);
@@ -234,7 +249,12 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
                         src);
   }
   const double sigma = noise_std(frf, mag, first, last);
-  const std::vector<ProminentPeak> peaks = prominent_peaks(mag, first, last);
+  // The automatic band's peak and its bandwidth are read from |H| or from its 5-line average.
+  const bool averaged = how == AutoBand::kFiveLineAverage;
+  const std::vector<double> avg_mag =
+      averaged ? five_line_average(mag, first, last) : std::vector<double>{};
+  const std::vector<double>& peak_mag = averaged ? avg_mag : mag;
+  const std::vector<ProminentPeak> peaks = prominent_peaks(peak_mag, first, last);
   auto dominant = std::max_element(
       peaks.begin(), peaks.end(),
       [](const ProminentPeak& a, const ProminentPeak& b) { return a.prominence < b.prominence; });
@@ -250,24 +270,26 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
                       src);
   }
   const ProminentPeak main_peak = *dominant;
-  if (mag[main_peak.line] < kMinPeakToBase * main_peak.base ||
+  if (peak_mag[main_peak.line] < kMinPeakToBase * main_peak.base ||
       main_peak.prominence < kMinProminenceSigmas * sigma)
     return make_error(
         ErrorCode::kNotIdentifiable,
         "no resonance" + std::string(options.band ? " in the band" : "") + ": the highest peak (" +
             num(frf.frequency_hz[main_peak.line]) + " Hz) rises only " +
-            num(100.0 * (mag[main_peak.line] / std::max(main_peak.base, 1e-300) - 1.0), 3) +
+            num(100.0 * (peak_mag[main_peak.line] / std::max(main_peak.base, 1e-300) - 1.0), 3) +
             " % above its surroundings (" + num(main_peak.prominence / std::max(sigma, 1e-300), 3) +
             " noise std)",
         src);
 
-  if (!options.band) {
+  if (!options.band && how == AutoBand::kWholeTable) {
+    id.band = Band{frf.frequency_hz[first], frf.frequency_hz[last - 1]};
+  } else if (!options.band) {
     // Peak +- 4 line-level half-power bandwidths, at least +- 15 lines, cut at other peaks. The
     // bandwidth is that of |H| or of its 5-line average, whichever is wider: at low SNR a noise
     // spike on the top of a broad peak would make the raw one a line or two, the band too narrow
     // to show the resonance (and its F test fail).
     const std::size_t k = main_peak.line;
-    auto [l, r] = half_power_lines(mag, k, first, last);
+    auto [l, r] = half_power_lines(peak_mag, k, first, last);
     const auto [sl, sr] = half_power_lines(five_line_average(mag, first, last), k, first, last);
     if (sr - sl > r - l) l = sl, r = sr;
     const double spacing =
@@ -288,12 +310,12 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
       if (p.line < k && p.line >= b_first) {
         std::size_t m = p.line;
         for (std::size_t j = p.line; j < k; ++j)
-          if (mag[j] < mag[m]) m = j;
+          if (peak_mag[j] < peak_mag[m]) m = j;
         b_first = std::max(b_first, m);
       } else if (p.line > k && p.line < b_last) {
         std::size_t m = p.line;
         for (std::size_t j = k + 1; j <= p.line; ++j)
-          if (mag[j] < mag[m]) m = j;
+          if (peak_mag[j] < peak_mag[m]) m = j;
         b_last = std::min(b_last, m + 1);
       }
     }
@@ -317,12 +339,25 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
   // ---- 2. Peak picking and half-power bandwidth.
   HalfPowerOptions hpo;
   hpo.model = model;
-  const PeakPick peak = pick_peak(f_all, mag, model, first, last);
-  if (!peak.interior)
+  PeakPick peak = pick_peak(f_all, mag, model, first, last);
+  if (!peak.interior && how != AutoBand::kHighestLine) {
+    // A second look (see identify_frf): the highest line is noise at the band's edge; the peak
+    // is the highest line of |H| within the half-power band of its 5-line average.
+    const std::vector<double> avg = five_line_average(mag, first, last);
+    const auto kp =
+        static_cast<std::size_t>(std::max_element(avg.begin() + static_cast<std::ptrdiff_t>(first),
+                                                  avg.begin() + static_cast<std::ptrdiff_t>(last)) -
+                                 avg.begin());
+    const auto [l, r] = half_power_lines(avg, kp, first, last);
+    if (r >= l + 2) peak = pick_peak(f_all, mag, model, l, r + 1);
+  }
+  if (!peak.interior) {
+    band_refused = true;
     return make_error(ErrorCode::kNotIdentifiable,
                       "no peak in the band: |H| is largest at its edge (" +
                           num(frf.frequency_hz[peak.line]) + " Hz)",
                       src);
+  }
   Estimate pick = make_estimate("peak_pick", peak.frequency_hz, kNaN);
   pick.note = "interpolated peak of |H|; peak picking gives no damping";
   pick.numbers = {{"peak_magnitude", peak.magnitude},
@@ -470,12 +505,38 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
     const double r2 = std::clamp(fit->r_squared, 0.0, 1.0 - 1e-300);
     const double f_ratio = p > p0 && dof > 0.0 ? r2 / (1.0 - r2) * dof / (p - p0) : 0.0;
     if (!(f_ratio > kMinResonanceF)) {
+      band_refused = true;
       return make_error(ErrorCode::kNotIdentifiable,
                         "no resonance" + std::string(options.band ? " in the band" : "") +
                             ": the best-fitting resonance explains only " + num(100.0 * r2, 3) +
                             " % of the FRF's variation there (F = " + num(f_ratio, 3) + ", needs " +
                             num(kMinResonanceF, 2) + "): noise without a resonance?",
                         src);
+    }
+    // An unresolved fit (a half-power band under one line) rests on its highest line or two,
+    // and the F test does not know that f_n was free to settle on the highest of `used` noisy
+    // lines. That line must rise above the band's median |H| by more than the largest of `used`
+    // noise lines does but once in 1 / kSpikeFalseAlarm: with the Rayleigh tail P(|e| > t sigma)
+    // = exp(-t^2 / 2), t = sqrt(2 ln(used / kSpikeFalseAlarm)).
+    const double resolved_lines = fitted_half_power_lines(*fit, f_band);
+    if (resolved_lines < 1.0) {
+      const std::span<const double> band_mag(mag.data() + first, used);
+      const double rise =
+          (*std::max_element(band_mag.begin(), band_mag.end()) - detail::median(band_mag)) / sigma;
+      const double needed = std::sqrt(2.0 * std::log(static_cast<double>(used) / kSpikeFalseAlarm));
+      if (!(rise > needed)) {
+        band_refused = true;
+        return make_error(
+            ErrorCode::kNotIdentifiable,
+            "no resonance" + std::string(options.band ? " in the band" : "") +
+                ": the fitted peak is unresolved (its half-power band spans " +
+                num(resolved_lines, 2) + " lines) and its highest line rises only " + num(rise, 3) +
+                " noise std above the median |H|, which the largest of " + std::to_string(used) +
+                " noise lines exceeds more often than once in " + num(1.0 / kSpikeFalseAlarm, 3) +
+                " (needs " + num(needed, 3) +
+                "): a noise spike? Finer lines or more averages would tell",
+            src);
+      }
     }
   }
 
@@ -533,11 +594,7 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
     } else {
       // The fitted half-power band in lines: below one line zeta rests on the tails of an
       // unresolved peak (its phase mostly), which the gain and residual terms also shape.
-      const auto it = std::lower_bound(f_band.begin(), f_band.end(), r.natural_frequency_hz);
-      const std::size_t j =
-          std::clamp<std::size_t>(static_cast<std::size_t>(it - f_band.begin()), 1, used - 1);
-      const double fitted_lines =
-          2.0 * r.damping_ratio * r.natural_frequency_hz / (f_band[j] - f_band[j - 1]);
+      const double fitted_lines = fitted_half_power_lines(r, f_band);
       fe.numbers.push_back({"fitted_half_power_lines", fitted_lines});
       if (fitted_lines < 1.0)
         id.warnings.push_back("the fitted half-power band spans only " + num(fitted_lines, 2) +
@@ -664,6 +721,29 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
                  " Hz, zeta = " + num(hp->damping_ratio_approx, 4) + " (eq. 105), " +
                  num(hp->damping_ratio_exact, 4) + " (exact)";
   if (fit) id.report += "; fit R^2 = " + num(fit->r_squared, 4);
+  return id;
+}
+
+}  // namespace
+
+Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOptions& options) {
+  bool band_refused = false;
+  auto id = identify_frf_in(frf, options, AutoBand::kHighestLine, band_refused);
+  if (id || options.band || !band_refused) return id;
+  // At low SNR a noise spike on the top of a broad peak, or on the floor beside it, can make
+  // the automatic band too narrow, or put it elsewhere, to show the resonance. Before refusing,
+  // the band is chosen from the 5-line average of |H|, then it is the whole table; the F test
+  // decides each time.
+  for (const AutoBand how : {AutoBand::kFiveLineAverage, AutoBand::kWholeTable}) {
+    auto again = identify_frf_in(frf, options, how, band_refused);
+    if (!again) continue;
+    again->warnings.push_back(
+        std::string(
+            "the band around the highest line of |H| showed no resonance (a noise spike?); ") +
+        (how == AutoBand::kWholeTable ? "the whole table was fitted instead"
+                                      : "it was chosen around the peak of |H|'s 5-line average"));
+    return again;
+  }
   return id;
 }
 
