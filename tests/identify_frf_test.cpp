@@ -258,7 +258,7 @@ BroadPeakCounts identify_broad_peaks_at_10db(FrfModel model, std::uint64_t first
       ++c.refused;
       continue;
     }
-    c.second_look += has_warning(*id, "the band around the highest line of |H| showed no");
+    c.second_look += has_warning(*id, "the band around the highest line of |H| (a noise spike?)");
     const Estimate& e = id->recommended;
     c.wrong += !(std::abs(e.natural_frequency_hz - 10.0) <= 10.0 * bound.std_fn_hz &&
                  std::abs(e.damping_ratio - 0.2) <= 10.0 * bound.std_zeta);
@@ -291,6 +291,44 @@ TEST(IdentifyFrf, NoiseSpikeThatMisplacesTheBandIsLookedPast) {
     EXPECT_EQ(c.wrong, 0) << to_string(model);
     EXPECT_EQ(c.refused, 0) << to_string(model);
     EXPECT_GE(c.second_look, 1) << to_string(model);
+  }
+}
+
+// Three tables of the accuracy benchmark at 10 dB (bench/accuracy.cpp's seeds) whose highest line
+// is a noise spike beside the resonance: the automatic band around it missed the peak, and the
+// fit found f_n outside that band (right, but marked invalid). The band is now chosen again, and
+// the estimate is valid and near the truth.
+TEST(IdentifyFrf, FitOutsideTheAutomaticBandGetsASecondLook) {
+  struct Case {
+    FrfModel model;
+    double zeta;
+    std::uint64_t seed;
+  };
+  for (const Case& c : {Case{FrfModel::kSeismometer, 0.001, 17221941755741666360ULL},
+                        Case{FrfModel::kSeismometer, 0.2, 11875697844500967827ULL},
+                        Case{FrfModel::kAccelerometer, 0.01, 1468883045767598063ULL}}) {
+    FrfSimulation sim;
+    sim.natural_frequency_hz = 10.0;
+    sim.damping_ratio = c.zeta;
+    sim.model = c.model;
+    sim.min_frequency_hz = 10.0 * std::max(0.05, 1.0 - 8.0 * c.zeta);
+    sim.max_frequency_hz = 10.0 * (1.0 + 8.0 * c.zeta);
+    sim.lines = 161;
+    double peak = 0.0;
+    for (const auto& h : simulate_frf(sim).response) peak = std::max(peak, std::abs(h));
+    sim.noise_std = peak * std::pow(10.0, -10.0 / 20.0);
+    sim.seed = c.seed;
+    const CrlbResult bound = crlb_frf(frf_crlb_input(sim));
+    IdentifyOptions o;
+    o.model = c.model;
+    auto id = identify_frf(simulate_frf(sim), o);
+    ASSERT_TRUE(id.has_value()) << id.error().message;
+    const Estimate& e = id->recommended;
+    EXPECT_TRUE(e.valid) << e.note;
+    EXPECT_TRUE(has_warning(*id, "the band around the highest line of |H| (a noise spike?)"));
+    EXPECT_FALSE(has_warning(*id, "lies outside the band"));
+    EXPECT_NEAR(e.natural_frequency_hz, 10.0, 5.0 * bound.std_fn_hz) << to_string(c.model);
+    EXPECT_NEAR(e.damping_ratio, c.zeta, 5.0 * bound.std_zeta) << to_string(c.model);
   }
 }
 

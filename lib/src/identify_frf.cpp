@@ -172,11 +172,12 @@ double bic(const FrfFitResult& r) {
 // its 5-line average; or the whole table.
 enum class AutoBand { kHighestLine, kFiveLineAverage, kWholeTable };
 
-// identify_frf with the automatic band chosen by `how`; `band_refused` says whether an error is
-// the band's: |H| largest at its edge, or a fit that explains too little of it (F test).
+// identify_frf with the automatic band chosen by `how`. `band_suspect` says whether the band
+// failed: an error for |H| largest at its edge, or for a fit that explains too little of it;
+// or an identification whose fitted f_n lies outside it.
 Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOptions& options,
-                                         AutoBand how, bool& band_refused) {
-  band_refused = false;
+                                         AutoBand how, bool& band_suspect) {
+  band_suspect = false;
   const std::string& src = frf.source;
   const std::size_t n = frf.size();
   if (n == 0) return make_error(ErrorCode::kMalformedInput, "the FRF has no lines", src);
@@ -352,7 +353,7 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
     if (r >= l + 2) peak = pick_peak(f_all, mag, model, l, r + 1);
   }
   if (!peak.interior) {
-    band_refused = true;
+    band_suspect = true;
     return make_error(ErrorCode::kNotIdentifiable,
                       "no peak in the band: |H| is largest at its edge (" +
                           num(frf.frequency_hz[peak.line]) + " Hz)",
@@ -505,7 +506,7 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
     const double r2 = std::clamp(fit->r_squared, 0.0, 1.0 - 1e-300);
     const double f_ratio = p > p0 && dof > 0.0 ? r2 / (1.0 - r2) * dof / (p - p0) : 0.0;
     if (!(f_ratio > kMinResonanceF)) {
-      band_refused = true;
+      band_suspect = true;
       return make_error(ErrorCode::kNotIdentifiable,
                         "no resonance" + std::string(options.band ? " in the band" : "") +
                             ": the best-fitting resonance explains only " + num(100.0 * r2, 3) +
@@ -525,7 +526,7 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
           (*std::max_element(band_mag.begin(), band_mag.end()) - detail::median(band_mag)) / sigma;
       const double needed = std::sqrt(2.0 * std::log(static_cast<double>(used) / kSpikeFalseAlarm));
       if (!(rise > needed)) {
-        band_refused = true;
+        band_suspect = true;
         return make_error(
             ErrorCode::kNotIdentifiable,
             "no resonance" + std::string(options.band ? " in the band" : "") +
@@ -581,6 +582,7 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
     if (!r.converged) id.warnings.push_back("the FRF fit did not converge: " + r.termination);
     const double band_lo = f_band.front(), band_hi = f_band.back();
     if (!(r.natural_frequency_hz >= band_lo && r.natural_frequency_hz <= band_hi)) {
+      band_suspect = true;
       fe.valid = false;
       fe.note += "; f_n outside the band";
       id.warnings.push_back("the fitted f_n (" + num(r.natural_frequency_hz) +
@@ -727,19 +729,19 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
 }  // namespace
 
 Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOptions& options) {
-  bool band_refused = false;
-  auto id = identify_frf_in(frf, options, AutoBand::kHighestLine, band_refused);
-  if (id || options.band || !band_refused) return id;
+  bool band_suspect = false;
+  auto id = identify_frf_in(frf, options, AutoBand::kHighestLine, band_suspect);
+  if (options.band || !band_suspect) return id;
   // At low SNR a noise spike on the top of a broad peak, or on the floor beside it, can make
-  // the automatic band too narrow, or put it elsewhere, to show the resonance. Before refusing,
-  // the band is chosen from the 5-line average of |H|, then it is the whole table; the F test
-  // decides each time.
+  // the automatic band too narrow, or put it elsewhere, to show the resonance. Before refusing
+  // (or reporting an f_n outside the band), the band is chosen from the 5-line average of |H|,
+  // then it is the whole table; the F test decides each time.
   for (const AutoBand how : {AutoBand::kFiveLineAverage, AutoBand::kWholeTable}) {
-    auto again = identify_frf_in(frf, options, how, band_refused);
-    if (!again) continue;
+    auto again = identify_frf_in(frf, options, how, band_suspect);
+    if (!again || band_suspect) continue;
     again->warnings.push_back(
-        std::string(
-            "the band around the highest line of |H| showed no resonance (a noise spike?); ") +
+        std::string("the band around the highest line of |H| (a noise spike?) did not hold the "
+                    "resonance; ") +
         (how == AutoBand::kWholeTable ? "the whole table was fitted instead"
                                       : "it was chosen around the peak of |H|'s 5-line average"));
     return again;
