@@ -8,8 +8,6 @@
 #include <numeric>
 #include <optional>
 #include <string>
-#include <system_error>
-#include <thread>
 
 #include "median.hpp"
 #include "sdofid/fit.hpp"
@@ -56,24 +54,6 @@ LineFit fit_line(std::span<const double> t, std::span<const double> y) {
 // exponential with mean sigma^2 sum w^2, whose median is ln 2 times that.
 double noise_from_spectrum(const Spectrum& s, double floor) {
   return floor / std::sqrt(std::log(2.0) * s.window_energy);
-}
-
-// Runs `work` on a thread of its own (the returned jthread joins when destroyed), or here and
-// now when no thread can be had. On the thread, an exception (no memory) ends `work` quietly:
-// whatever it was to set stays unset.
-template <class Work>
-std::jthread start_beside(Work work) {
-  try {
-    return std::jthread([work]() mutable noexcept {
-      try {
-        work();
-      } catch (...) {
-      }
-    });
-  } catch (const std::system_error&) {
-    work();
-    return {};
-  }
 }
 
 SpectrumOptions decay_spectrum_options() {
@@ -561,10 +541,10 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     Expected<DecayFitResult> second = fit_free_decay(tw, xw, fo);
     if (second && second->r_squared > fit->r_squared) fit = std::move(second);
   }
-  // 10 (started here). Does the frequency drift with amplitude? Fit the early (large) and the
-  //     late (small) part of the window separately and compare their damped periods. This runs
-  //     on a helper thread for the fit as it stands, while the residual is searched for weaker
-  //     modes below; in the rare case that one is added, it runs again for the final fit.
+  // 10 (checked below, for the final fit). Does the frequency drift with amplitude? Fit the early
+  //     (large) and the late (small) part of the window separately and compare their damped
+  //     periods. (Each part is at most 2^12 strided samples: on a helper thread, which starts
+  //     1-3 ms late on a loaded VM, this was slower than in turn.)
   const auto drift_warning = [&tw, &xw, fs](
                                  const DecayFitResult& f,
                                  const DecayFitOptions& fit_options) -> std::optional<std::string> {
@@ -591,8 +571,6 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     for (const auto& m : f.extra_modes) f_top = std::max(f_top, m.natural_frequency_hz);
     const Strided a = strided(tw.subspan(0, split), xw.subspan(0, split), fs, f_top, 1u << 12);
     const Strided b = strided(tw.subspan(split), xw.subspan(split), fs, f_top, 1u << 12);
-    // Independent fits: the late part beside the early one.
-    std::optional<Expected<DecayFitResult>> late_fit;  // empty if its fit threw: no check
     // Gauss-Newton steps from the whole window's optimum settle at once where the frequency
     // holds (most records); where it drifts they may not, and Ceres' search takes over.
     const auto part_fit = [&so](const Strided& part) {
@@ -601,14 +579,13 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
       Expected<DecayFitResult> f = fit_free_decay(part.t, part.x, gn);
       return f && f->converged ? f : fit_free_decay(part.t, part.x, so);
     };
-    std::jthread helper = start_beside([&] { late_fit = part_fit(b); });
     const Expected<DecayFitResult> early = part_fit(a);
-    if (helper.joinable()) helper.join();
-    if (!(early && late_fit && *late_fit && early->covariance_ok && (*late_fit)->covariance_ok &&
-          early->converged && (*late_fit)->converged)) {
+    const Expected<DecayFitResult> late_fit = part_fit(b);
+    if (!(early && late_fit && early->covariance_ok && late_fit->covariance_ok &&
+          early->converged && late_fit->converged)) {
       return std::nullopt;
     }
-    const DecayFitResult& late = **late_fit;
+    const DecayFitResult& late = *late_fit;
     const double f1 =
         damped_frequency_hz(early->mode.natural_frequency_hz, early->mode.damping_ratio);
     const double f2 = damped_frequency_hz(late.mode.natural_frequency_hz, late.mode.damping_ratio);
@@ -623,11 +600,6 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     }
     return std::nullopt;
   };
-  std::optional<std::string> drift_message;
-  std::jthread drift_thread = start_beside([&drift_message, &drift_warning, f0 = *fit, fo0 = fo] {
-    drift_message = drift_warning(f0, fo0);
-  });
-  const std::size_t modes_before_residual_check = fo.extra_modes.size();
   // A weaker mode the first look missed shows in the residual's spectrum: add it while it
   //    explains significantly more (F ratio of the extra four parameters) and refit.
   // Not for a visibly nonlinear record: its residual holds distortion, not modes.
@@ -673,8 +645,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     fo = fo2;
     fit = std::move(more);
   }
-  if (drift_thread.joinable()) drift_thread.join();
-  if (fo.extra_modes.size() != modes_before_residual_check) drift_message = drift_warning(*fit, fo);
+  std::optional<std::string> drift_message = drift_warning(*fit, fo);
   extra = fo.extra_modes;
   const DecayFitResult& f = *fit;
 
