@@ -61,6 +61,7 @@ constexpr double kMinPeakToBase = 1.1;        // a resonance rises 10 % above it
 constexpr double kMinProminenceSigmas = 3.0;  // ... and 3 noise std above the higher base;
 constexpr double kMinResonanceF = 20.0;       // then the fit must explain it (F ratio)
 constexpr double kSpikeFalseAlarm = 0.01;     // an unresolved peak: P(noise spike this high)
+constexpr std::size_t kMaxWholeTableLines = 2048;  // last look at the whole table: up to this
 constexpr double kPhaseWarningDeg = 45.0;     // |arg G| beyond this: model phase disagrees
 constexpr double kLowCoherence = 0.6;
 
@@ -737,6 +738,9 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
   // (or reporting an f_n outside the band), the band is chosen from the 5-line average of |H|,
   // then it is the whole table; the F test decides each time.
   for (const AutoBand how : {AutoBand::kFiveLineAverage, AutoBand::kWholeTable}) {
+    // The whole table only for a short one, where a broad peak can span it (its fit's start
+    // search costs about 0.1 s per 1000 lines, paid mostly for noise that is then refused).
+    if (how == AutoBand::kWholeTable && frf.size() > kMaxWholeTableLines) break;
     auto again = identify_frf_in(frf, options, how, band_suspect);
     if (!again || band_suspect) continue;
     again->warnings.push_back(

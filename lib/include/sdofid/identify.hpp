@@ -116,12 +116,13 @@ struct IdentifyOptions {
 
 /// FRF table (THEORY.md sections 4-5). Without options.band the band is the dominant peak of |H|
 /// +- 4 half-power bandwidths (at least +- 15 lines); where that band is refused, or the fitted
-/// f_n lies outside it, it is chosen around the peak of |H|'s 5-line average, then it is the
-/// whole table (with a warning). Refused
-/// (kNotIdentifiable) as "no resonance" when the fit explains the band's variation about its mean
-/// no better than F = 20 allows, or when the fit is unresolved (half-power band under one line)
-/// and its highest line rises less than sqrt(2 ln(lines / 0.01)) noise std above the median |H|:
-/// what the largest of that many noise lines exceeds once in 100.
+/// f_n lies outside it, it is chosen around the peak of |H|'s 5-line average, then (up to 2048
+/// lines) it is the whole table, with a warning.
+///
+/// Refused (kNotIdentifiable) as "no resonance" when the fit explains the band's variation about
+/// its mean no better than F = 20 allows, or when the fit is unresolved (half-power band under
+/// one line) and its highest line rises less than sqrt(2 ln(lines / 0.01)) noise std above the
+/// median |H|: what the largest of that many noise lines exceeds once in 100.
 [[nodiscard]] Expected<Identification> identify_frf(const FrfRecord& frf,
                                                     const IdentifyOptions& options = {});
 
