@@ -341,16 +341,18 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
   // ---- 2. Peak picking and half-power bandwidth.
   HalfPowerOptions hpo;
   hpo.model = model;
+  // The 5-line average of |H| over the band and its highest line: at low SNR they show a broad
+  // peak where a noise spike can top |H| (a second look at the peak, and a second fit start).
+  const std::vector<double> band_avg = five_line_average(mag, first, last);
+  const auto avg_top = static_cast<std::size_t>(
+      std::max_element(band_avg.begin() + static_cast<std::ptrdiff_t>(first),
+                       band_avg.begin() + static_cast<std::ptrdiff_t>(last)) -
+      band_avg.begin());
   PeakPick peak = pick_peak(f_all, mag, model, first, last);
   if (!peak.interior && how != AutoBand::kHighestLine) {
     // A second look (see identify_frf): the highest line is noise at the band's edge; the peak
     // is the highest line of |H| within the half-power band of its 5-line average.
-    const std::vector<double> avg = five_line_average(mag, first, last);
-    const auto kp =
-        static_cast<std::size_t>(std::max_element(avg.begin() + static_cast<std::ptrdiff_t>(first),
-                                                  avg.begin() + static_cast<std::ptrdiff_t>(last)) -
-                                 avg.begin());
-    const auto [l, r] = half_power_lines(avg, kp, first, last);
+    const auto [l, r] = half_power_lines(band_avg, avg_top, first, last);
     if (r >= l + 2) peak = pick_peak(f_all, mag, model, l, r + 1);
   }
   if (!peak.interior) {
@@ -430,12 +432,8 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
     // The half-power start reads |H| line by line: at low SNR a noise spike on a broad peak
     // makes it a narrow one, beyond the reach of the fit's start search. Where the 5-line
     // average of |H| says otherwise (a width 2x off), the fit from there too; the better stays.
-    const std::vector<double> avg = five_line_average(mag, first, last);
-    const auto top = std::max_element(avg.begin() + static_cast<std::ptrdiff_t>(first),
-                                      avg.begin() + static_cast<std::ptrdiff_t>(last));
-    const auto kp = static_cast<std::size_t>(top - avg.begin());
-    const auto [l, r] = half_power_lines(avg, kp, first, last);
-    const double fs_hz = frf.frequency_hz[kp];
+    const auto [l, r] = half_power_lines(band_avg, avg_top, first, last);
+    const double fs_hz = frf.frequency_hz[avg_top];
     const double zs =
         std::clamp((frf.frequency_hz[r] - frf.frequency_hz[l]) / (2.0 * fs_hz), 1e-6, 1.0);
     if (zs > 2.0 * start_zeta || zs < 0.5 * start_zeta) {
