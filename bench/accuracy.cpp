@@ -30,6 +30,7 @@
 
 #include "bench_util.hpp"
 #include "sdofid/crlb.hpp"
+#include "sdofid/fit.hpp"
 #include "sdofid/identify.hpp"
 #include "sdofid/oscillator.hpp"
 #include "sdofid/simulate.hpp"
@@ -43,6 +44,10 @@ using sdofid::Quantity;
 constexpr double kFn = 10.0;            // natural frequency of every record, Hz
 constexpr double kOutlierCrlbs = 10.0;  // |error| beyond this many bounds: an outlier
 constexpr double kZ95 = 1.959963984540054;
+// Decays: the maximum-likelihood fit of the bound's own model (one mode, offset, no drift) to
+// the whole record, started at the truth. No estimator can know the truth: this one shows what
+// the likelihood itself allows, where the bound is not attained (the threshold region).
+constexpr const char* kReference = "mle_from_truth";
 
 enum class Domain { kDecay, kFrf, kSweep };
 
@@ -357,6 +362,7 @@ struct Realisation {
   std::string error;
   EstValue recommended;
   std::vector<EstValue> estimates;
+  std::optional<EstValue> reference;  // decays: kReference, whether or not identification failed
   double seconds = 0.0;  // CPU time of the identification (this thread)
 };
 
@@ -408,6 +414,20 @@ Realisation run_one(const Point& p, std::size_t rep, std::uint64_t base_seed) {
       s.seed = seed;
       const auto rec = sdofid::simulate_free_decay(s);
       id = sdofid::identify_free_decay(rec, rec.channels.size() - 1);
+      r.seconds = thread_cpu_s() - c0;
+      sdofid::DecayFitOptions fo;
+      fo.initial = {s.natural_frequency_hz, s.damping_ratio};
+      const auto fit = sdofid::fit_free_decay(rec.time_s, rec.channels.back().values, fo);
+      EstValue v;
+      v.method = kReference;
+      if (fit) {
+        v.fn = fit->mode.natural_frequency_hz;
+        v.fn_std = fit->mode.natural_frequency_hz_std;
+        v.zeta = fit->mode.damping_ratio;
+        v.zeta_std = fit->mode.damping_ratio_std;
+        v.valid = fit->converged;
+      }
+      r.reference = v;
       break;
     }
     case Domain::kFrf: {
@@ -429,7 +449,7 @@ Realisation run_one(const Point& p, std::size_t rep, std::uint64_t base_seed) {
       break;
     }
   }
-  r.seconds = thread_cpu_s() - c0;
+  if (p.domain != Domain::kDecay) r.seconds = thread_cpu_s() - c0;
   if (!id) {
     r.error = id.error().message;
     return r;
@@ -494,7 +514,9 @@ Stats compute_stats(const Point& p, const std::vector<Realisation>& reps, const 
   std::size_t n_clean = 0, in_fn = 0, in_z = 0;
   for (const auto& r : reps) {
     const EstValue* e = nullptr;
-    if (r.identified) {
+    if (method == kReference) {
+      if (r.reference) e = &*r.reference;
+    } else if (r.identified) {
       if (method == "recommended") {
         e = &r.recommended;
         s.chosen[r.recommended.method]++;
@@ -755,6 +777,8 @@ bool informative(const Point& p) {
 
 struct TargetSummary {
   std::size_t points = 0, met = 0, noise = 0, not_met = 0, not_met_uninformative = 0;
+  // Not met, and the reference (kReference) misses R <= 1.1 or has outliers there too.
+  std::size_t not_met_reference_too = 0;
   std::string table_fail, table_all;
 };
 
@@ -774,6 +798,9 @@ TargetSummary targets(const DomainResult& d, bool low = false) {
   for (const char* c : {"CRLB zeta %", "recommended", "R f_n", "R zeta", "cov f_n % (95 % CI)",
                         "cov zeta % (95 % CI)", "outliers %", "verdict"})
     h.push_back(c);
+  const auto ref_it = std::find(d.methods.begin(), d.methods.end(), kReference);
+  const bool with_ref = ref_it != d.methods.end();
+  if (with_ref) h.push_back("MLE from the truth: R f_n / R zeta, outliers %");
   MarkdownTable all(h), fail(h);
   const std::size_t rec = d.methods.size() - 1;
   for (std::size_t i = 0; i < d.points.size(); ++i) {
@@ -809,6 +836,14 @@ TargetSummary targets(const DomainResult& d, bool low = false) {
     row.push_back(ci(s.cov_z, s.n_cov_z));
     row.push_back(pct(s.outlier_rate()));
     row.push_back(verdict_text(v));
+    if (with_ref) {
+      const Stats& r = d.stats[i][static_cast<std::size_t>(ref_it - d.methods.begin())];
+      row.push_back(cell(r.r_fn, "%.3g") + " / " + cell(r.r_z, "%.3g") + ", " +
+                    pct(r.outlier_rate()));
+      const Verdict rv = worst({r_verdict(r.r_fn, r.n_ok), r_verdict(r.r_z, r.n_ok),
+                                r.failures + r.gross == 0 ? Verdict::kMet : Verdict::kNotMet});
+      ts.not_met_reference_too += v == Verdict::kNotMet && rv == Verdict::kNotMet;
+    }
     all.add(row);
     if (v != Verdict::kMet) fail.add(row);
   }
@@ -1045,9 +1080,15 @@ int main(int argc, char** argv) {
     // Only estimators of f_n or zeta (spectrum_peak reports f_d only).
     std::erase_if(d.methods,
                   [&](const std::string& m) { return !has_fn.count(m) && !has_z.count(m); });
-    d.methods.push_back("recommended");
-    has_fn.insert("recommended");
-    has_z.insert("recommended");
+    const bool with_reference = std::any_of(d.reps.begin(), d.reps.end(), [](const auto& pr) {
+      return std::any_of(pr.begin(), pr.end(), [](const Realisation& r) { return r.reference; });
+    });
+    for (const char* m : {with_reference ? kReference : nullptr, "recommended"}) {
+      if (m == nullptr) continue;
+      d.methods.push_back(m);
+      has_fn.insert(m);
+      has_z.insert(m);
+    }
     d.stats.resize(d.points.size());
     for (std::size_t i = 0; i < d.points.size(); ++i)
       for (const auto& m : d.methods)
@@ -1101,6 +1142,15 @@ int main(int argc, char** argv) {
       "of the simulated record; tests/crlb_test.cpp cross-checks them against the reference "
       "implementation "
       "../shared/crlb.py (AgreesWithReferencePython).\n\n";
+  md +=
+      "Decays also have a reference row, `mle_from_truth`: fit_free_decay of the bound's own model "
+      "(one mode, offset, no drift) to the whole record, started at the true f_n and zeta. No "
+      "estimator knows the truth, so this is not a competitor; it shows what the likelihood itself "
+      "allows. Where the bound is small it is attained (R near 1); where this fit's R also exceeds "
+      "1.1, or it has outliers, the bound is not attainable at that noise and length (the "
+      "threshold region, where the maximum-likelihood estimate is no longer efficient), and no "
+      "estimator can be expected to meet it. It never fails an identification: its outliers count "
+      "only gross errors and fits that did not converge.\n\n";
   std::string target_text;
   for (const auto& d : results) {
     if (d.domain == Domain::kSweep) continue;
@@ -1108,9 +1158,15 @@ int main(int argc, char** argv) {
     target_text += fmt(
         "- %s: the recommended estimate meets every target at %zu of %zu points with SNR >= 20 dB; "
         "%zu more only within the sampling error of %zu realisations; %zu not met (%zu of them "
-        "where the bound itself exceeds 10 %% of f_n or zeta, marked (!)).\n",
+        "where the bound itself exceeds 10 %% of f_n or zeta, marked (!))%s.\n",
         d.domain == Domain::kDecay ? "Free decays" : "FRF tables", ts.met, ts.points, ts.noise,
-        a.reps, ts.not_met, ts.not_met_uninformative);
+        a.reps, ts.not_met, ts.not_met_uninformative,
+        d.domain == Domain::kDecay
+            ? fmt("; at %zu of the %zu the maximum-likelihood fit started at the truth misses R "
+                  "<= 1.1 or has outliers as well",
+                  ts.not_met_reference_too, ts.not_met)
+                  .c_str()
+            : "");
   }
   md += "### Targets (recommended estimate, SNR >= 20 dB)\n\n";
   md +=
