@@ -363,6 +363,9 @@ struct Realisation {
   EstValue recommended;
   std::vector<EstValue> estimates;
   std::optional<EstValue> reference;  // decays: kReference, whether or not identification failed
+  // Decays: RSS of the bound's model over the whole record (profile_rss, amplitudes and offset
+  // fitted) at the recommended estimate and at the reference's: which one the likelihood prefers.
+  double rss_recommended = kNaN, rss_reference = kNaN;
   double seconds = 0.0;  // CPU time of the identification (this thread)
 };
 
@@ -426,6 +429,12 @@ Realisation run_one(const Point& p, std::size_t rep, std::uint64_t base_seed) {
         v.zeta = fit->mode.damping_ratio;
         v.zeta_std = fit->mode.damping_ratio_std;
         v.valid = fit->converged;
+        const auto& x = rec.channels.back().values;
+        r.rss_reference = sdofid::profile_rss(rec.time_s, x, v.fn, v.zeta, false);
+        if (id)
+          r.rss_recommended =
+              sdofid::profile_rss(rec.time_s, x, id->recommended.natural_frequency_hz,
+                                  id->recommended.damping_ratio, false);
       }
       r.reference = v;
       break;
@@ -500,6 +509,13 @@ struct Stats {
     return m ? double(failures + gross) / double(m) : kNaN;
   }
 };
+
+// A usable estimate (valid, finite) with an error beyond kOutlierCrlbs bounds in f_n or zeta.
+bool gross_error(const Point& p, const EstValue& e) {
+  return e.valid && std::isfinite(e.fn) && std::isfinite(e.zeta) &&
+         (std::abs(e.fn - kFn) > kOutlierCrlbs * p.crlb.std_fn_hz ||
+          std::abs(e.zeta - p.zeta) > kOutlierCrlbs * p.crlb.std_zeta);
+}
 
 Stats compute_stats(const Point& p, const std::vector<Realisation>& reps, const std::string& method,
                     bool has_fn, bool has_zeta) {
@@ -800,7 +816,10 @@ TargetSummary targets(const DomainResult& d, bool low = false) {
     h.push_back(c);
   const auto ref_it = std::find(d.methods.begin(), d.methods.end(), kReference);
   const bool with_ref = ref_it != d.methods.end();
-  if (with_ref) h.push_back("MLE from the truth: R f_n / R zeta, outliers %");
+  if (with_ref) {
+    h.push_back("MLE from the truth: R f_n / R zeta, outliers %");
+    h.push_back("recommended a gross error, reference not: likelihood higher at the recommended");
+  }
   MarkdownTable all(h), fail(h);
   const std::size_t rec = d.methods.size() - 1;
   for (std::size_t i = 0; i < d.points.size(); ++i) {
@@ -843,6 +862,17 @@ TargetSummary targets(const DomainResult& d, bool low = false) {
       const Verdict rv = worst({r_verdict(r.r_fn, r.n_ok), r_verdict(r.r_z, r.n_ok),
                                 r.failures + r.gross == 0 ? Verdict::kMet : Verdict::kNotMet});
       ts.not_met_reference_too += v == Verdict::kNotMet && rv == Verdict::kNotMet;
+      // Where only the recommended estimate is a gross error: is it a worse optimum, or the
+      // likelihood's own (global) one that the reference misses by staying near the truth?
+      std::size_t only_ours = 0, ours_higher = 0;
+      for (const Realisation& x : d.reps[i]) {
+        if (!x.identified || !x.reference || !gross_error(p, x.recommended)) continue;
+        const EstValue& e = *x.reference;
+        if (!e.valid || !std::isfinite(e.fn) || gross_error(p, e)) continue;
+        ++only_ours;
+        ours_higher += x.rss_recommended < x.rss_reference;
+      }
+      row.push_back(only_ours ? fmt("%zu of %zu", ours_higher, only_ours) : "-");
     }
     all.add(row);
     if (v != Verdict::kMet) fail.add(row);
@@ -1150,7 +1180,13 @@ int main(int argc, char** argv) {
       "1.1, or it has outliers, the bound is not attainable at that noise and length (the "
       "threshold region, where the maximum-likelihood estimate is no longer efficient), and no "
       "estimator can be expected to meet it. It never fails an identification: its outliers count "
-      "only gross errors and fits that did not converge.\n\n";
+      "only gross errors and fits that did not converge. There it is also optimistic: started at "
+      "the truth it may stay in a local optimum near it while the likelihood's highest lies "
+      "elsewhere. The last column of the targets tables counts the records where the recommended "
+      "estimate is a gross error and the reference is not, and in how many of them the "
+      "recommended estimate has the lower RSS (the higher likelihood) over the whole record "
+      "(profile_rss of the bound's model at each estimate): there the recommended estimate is "
+      "the better maximum-likelihood estimate, and the gross error is the likelihood's.\n\n";
   std::string target_text;
   for (const auto& d : results) {
     if (d.domain == Domain::kSweep) continue;
