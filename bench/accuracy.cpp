@@ -818,7 +818,7 @@ TargetSummary targets(const DomainResult& d, bool low = false) {
   const bool with_ref = ref_it != d.methods.end();
   if (with_ref) {
     h.push_back("MLE from the truth: R f_n / R zeta, outliers %");
-    h.push_back("recommended a gross error, reference not: likelihood higher at the recommended");
+    h.push_back("recommended a gross error, reference not: the reference significantly likelier");
   }
   MarkdownTable all(h), fail(h);
   const std::size_t rec = d.methods.size() - 1;
@@ -862,17 +862,19 @@ TargetSummary targets(const DomainResult& d, bool low = false) {
       const Verdict rv = worst({r_verdict(r.r_fn, r.n_ok), r_verdict(r.r_z, r.n_ok),
                                 r.failures + r.gross == 0 ? Verdict::kMet : Verdict::kNotMet});
       ts.not_met_reference_too += v == Verdict::kNotMet && rv == Verdict::kNotMet;
-      // Where only the recommended estimate is a gross error: is it a worse optimum, or the
-      // likelihood's own (global) one that the reference misses by staying near the truth?
-      std::size_t only_ours = 0, ours_higher = 0;
+      // Where only the recommended estimate is a gross error: is it a worse optimum, or one the
+      // likelihood cannot tell from the reference's? Significantly worse: its RSS over the whole
+      // record exceeds the reference's by more than chi^2_1(0.95) = 3.84 sigma^2.
+      const double sig2 = p.decay.noise_std * p.decay.noise_std;
+      std::size_t only_ours = 0, ref_likelier = 0;
       for (const Realisation& x : d.reps[i]) {
         if (!x.identified || !x.reference || !gross_error(p, x.recommended)) continue;
         const EstValue& e = *x.reference;
         if (!e.valid || !std::isfinite(e.fn) || gross_error(p, e)) continue;
         ++only_ours;
-        ours_higher += x.rss_recommended < x.rss_reference;
+        ref_likelier += x.rss_recommended - x.rss_reference > 3.84 * sig2;
       }
-      row.push_back(only_ours ? fmt("%zu of %zu", ours_higher, only_ours) : "-");
+      row.push_back(only_ours ? fmt("%zu of %zu", ref_likelier, only_ours) : "-");
     }
     all.add(row);
     if (v != Verdict::kMet) fail.add(row);
@@ -1184,9 +1186,10 @@ int main(int argc, char** argv) {
       "the truth it may stay in a local optimum near it while the likelihood's highest lies "
       "elsewhere. The last column of the targets tables counts the records where the recommended "
       "estimate is a gross error and the reference is not, and in how many of them the "
-      "recommended estimate has the lower RSS (the higher likelihood) over the whole record "
-      "(profile_rss of the bound's model at each estimate): there the recommended estimate is "
-      "the better maximum-likelihood estimate, and the gross error is the likelihood's.\n\n";
+      "reference is significantly likelier: its RSS over the whole record (profile_rss of the "
+      "bound's model at each estimate) lower by more than 3.84 sigma^2, the 95 % "
+      "likelihood-ratio threshold. Where it is not, the likelihood cannot tell the two apart: "
+      "the gross error is the record's, not the estimator's.\n\n";
   std::string target_text;
   for (const auto& d : results) {
     if (d.domain == Domain::kSweep) continue;
