@@ -696,6 +696,27 @@ int main(int argc, char** argv) {
               both(hi / lo <= 2.0, chi / clo <= 2.0)});
     }
   }
+  // The same over the library's own pipeline in one process (what lab software that links
+  // libsdofid pays a record: no process start; FFT plans cached, as in a batch).
+  for (const char* name : {"common", "hard"}) {
+    double lo = INFINITY, hi = 0;
+    std::size_t nlo = 0, nhi = 0, count = 0;
+    for (const Row& r : rows) {
+      const double t = r.stages.parse_s + r.stages.prep_s + r.stages.fit_s;
+      if (r.c.name != name || r.c.samples < 100000 || !std::isfinite(t)) continue;
+      const double ns = 1e9 * t / double(r.c.samples);
+      ++count;
+      if (ns < lo) lo = ns, nlo = r.c.samples;
+      if (ns > hi) hi = ns, nhi = r.c.samples;
+    }
+    if (count < 2) continue;
+    tt.add({fmt("(the library in one process) time per sample from 100 k up (%s; max / min <= 2)",
+                name),
+            fmt("read_csv + to_time_record + identify_free_decay, wall: %.0f ns (%s) .. %.0f ns "
+                "(%s): %.2f x",
+                lo, human_n(nlo).c_str(), hi, human_n(nhi).c_str(), hi / lo),
+            hi / lo <= 2.0 ? "met" : "**NOT met**"});
+  }
   {
     double worst = INFINITY, worst_cpu = INFINITY;
     std::string where;
