@@ -291,8 +291,12 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   constexpr std::size_t kSpectrumSamples = 1u << 16;
   const std::size_t seg0 = n - k80 >= std::min<std::size_t>(n, kSpectrumSamples) ? k80 : n - std::min<std::size_t>(n, kSpectrumSamples);
   const std::size_t seg_n = std::min(n - seg0, kSpectrumSamples);
-  const Spectrum spec =
-      amplitude_spectrum(detrended(seg0, seg0 + seg_n), fs, decay_spectrum_options());
+  // Zero-padding refines where a peak lies within a bin; from 2^14 samples on the bins are
+  // fine enough for a start value (the profile scan of section 7 refines it), and without it
+  // the spectrum of a long record costs half as much.
+  SpectrumOptions spectrum_options = decay_spectrum_options();
+  if (seg_n >= kSpectrumSamples / 4) spectrum_options.zero_pad_factor = 1;
+  const Spectrum spec = amplitude_spectrum(detrended(seg0, seg0 + seg_n), fs, spectrum_options);
   const double seg_duration = t_all[seg0 + seg_n - 1] - t_all[seg0];
   const double f_search_lo = opt.band ? opt.band->low_hz : 1.5 / seg_duration;
   const double f_search_hi = opt.band ? std::min(opt.band->high_hz, fs / 2) : fs / 2;
