@@ -1330,6 +1330,20 @@ int main(int argc, char** argv) {
                        point_label(p).c_str(), s.failures, s.m, s.r_fn, s.r_z);
           ++failed_checks;
         }
+        // Decays: the recommended estimate is the maximum-likelihood one, as the reference fit
+        // started at the truth finds it (same records: their R agree far closer than their
+        // sampling error).
+        const auto ref = std::find(d.methods.begin(), d.methods.end(), kReference);
+        if (ref == d.methods.end()) continue;
+        const Stats& r = d.stats[i][static_cast<std::size_t>(ref - d.methods.begin())];
+        const auto close = [](double x, double y) { return std::abs(x / y - 1.0) <= 0.1; };
+        if (r.failures != 0 || !close(s.r_fn, r.r_fn) || !close(s.r_z, r.r_z)) {
+          std::fprintf(stderr,
+                       "CHECK FAILED: %s: R f_n %.3g / zeta %.3g, the reference's %.3g / %.3g "
+                       "(%zu failed)\n",
+                       point_label(p).c_str(), s.r_fn, s.r_z, r.r_fn, r.r_z, r.failures);
+          ++failed_checks;
+        }
       }
     }
     std::fprintf(stderr, "%d check(s) failed\n", failed_checks);
