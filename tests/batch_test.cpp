@@ -116,7 +116,8 @@ TEST(Batch, ParallelRunGivesTheSerialAnswers) {
 
 TEST(Batch, PlotsAreMadeAndCurvesDropped) {
   std::optional<PlotOptions> plot{PlotOptions{}};
-  const std::vector<fs::path> paths{shared("cases/decay_03.csv"), shared("cases/bad_flat.csv"),
+  const std::vector<fs::path> paths{shared("cases/decay_pretrigger.csv"),
+                                    shared("cases/bad_flat.csv"),
                                     shared("cases/frf_receptance.csv")};
   const auto items = identify_batch(paths, FileOptions{}, 2, {}, plot);
   ASSERT_TRUE(items[0].result && items[2].result);
@@ -132,10 +133,11 @@ TEST(Batch, PlotsAreMadeAndCurvesDropped) {
         prefixed |= e.attributes.at("id").starts_with("sdofid-" + std::to_string(i + 1) + "-");
     EXPECT_TRUE(prefixed);
   }
-  // The record of a decay, read again for the plot, spans more than the analysed window.
+  // The record of a decay, read again for the plot, spans more than the analysed window (which
+  // starts after the pre-trigger and ends 2^12 samples later).
   const PlotExtras ex = load_plot_extras(paths[0], FileOptions{}, *items[0].result);
-  ASSERT_EQ(ex.record_time_s.size(), 400u);
-  EXPECT_LE(ex.record_time_s.front(), items[0].result->window_start_s);
+  ASSERT_EQ(ex.record_time_s.size(), 6000u);
+  EXPECT_LT(ex.record_time_s.front(), items[0].result->window_start_s);
   EXPECT_GT(ex.record_time_s.back(), items[0].result->window_end_s);
 
   const std::string html = html_report(items, "report <test>");

@@ -288,6 +288,73 @@ TEST(IdentifyDecay, LightDampingAt10dBIsFittedOverTheWholeRingDown) {
   }
 }
 
+// At 10 dB a heavily damped decay shows no peak and no excursion well above the noise after its
+// first cycle, yet its tail still informs: the window must not end there. 100 records of zeta =
+// 0.2 at 100 samples a period, 5 time constants long (398 samples): each fitted over the whole
+// record, none in error by 10 bounds, and R = RMSE / CRLB near the 1.07 / 1.04 of the
+// maximum-likelihood fit of the whole record started at the truth (bench/RESULTS.md). With the
+// window ending where the excursions stop, R was 2.9 / 2.8 with 3 % gross errors.
+TEST(IdentifyDecay, HeavyDampingAt10dBKeepsTheTailThatInforms) {
+  DecaySimulation s;
+  s.natural_frequency_hz = 10.0;
+  s.damping_ratio = 0.2;
+  s.sample_rate_hz = 1000.0;
+  s.samples = 398;
+  s.noise_std = std::pow(10.0, -10.0 / 20.0);
+  const CrlbResult bound = crlb_free_decay(decay_crlb_input(s));
+  ASSERT_TRUE(bound.valid);
+  int identified = 0, whole = 0, gross = 0;
+  double se_f = 0.0, se_z = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    s.seed = 5000 + k;
+    const TimeRecord rec = simulate_free_decay(s);
+    auto id = identify_free_decay(rec, 0);
+    if (!id) continue;
+    ++identified;
+    whole += id->samples_used == rec.size();
+    const double ef = (id->recommended.natural_frequency_hz - 10.0) / bound.std_fn_hz;
+    const double ez = (id->recommended.damping_ratio - 0.2) / bound.std_zeta;
+    gross += std::abs(ef) > 10.0 || std::abs(ez) > 10.0;
+    se_f += ef * ef;
+    se_z += ez * ez;
+  }
+  EXPECT_GE(identified, 95);
+  EXPECT_EQ(whole, identified);
+  EXPECT_EQ(gross, 0);
+  EXPECT_LT(std::sqrt(se_f / identified), 1.3);
+  EXPECT_LT(std::sqrt(se_z / identified), 1.3);
+}
+
+// A second hit long after the first decay has died away is no part of it: the window, which
+// on a record this short would otherwise run on to its end, stops a period before the hit.
+TEST(IdentifyDecay, ASecondHitLaterEndsTheWindow) {
+  DecaySimulation s;
+  s.natural_frequency_hz = 10.0;
+  s.damping_ratio = 0.3;
+  s.sample_rate_hz = 1000.0;
+  s.samples = 3000;
+  s.noise_std = 0.01;
+  const CrlbResult bound = crlb_free_decay(decay_crlb_input(s));
+  ASSERT_TRUE(bound.valid);
+  for (int k = 0; k < 5; ++k) {
+    s.seed = 6000 + k;
+    TimeRecord rec = simulate_free_decay(s);
+    DecaySimulation hit = s;
+    hit.noise_std = 0.0;
+    hit.amplitude = 0.8;
+    hit.samples = 1000;
+    const TimeRecord second = simulate_free_decay(hit);  // from t = 2 s on
+    for (std::size_t i = 0; i < 1000; ++i)
+      rec.channels[0].values[2000 + i] += second.channels[0].values[i];
+    auto id = identify_free_decay(rec, 0);
+    ASSERT_TRUE(id) << id.error().message;
+    EXPECT_GT(id->window_end_s, 1.0) << "seed " << s.seed;
+    EXPECT_LT(id->window_end_s, 2.0) << "seed " << s.seed;
+    EXPECT_LT(std::abs(id->recommended.natural_frequency_hz - 10.0), 5.0 * bound.std_fn_hz);
+    EXPECT_LT(std::abs(id->recommended.damping_ratio - 0.3), 5.0 * bound.std_zeta);
+  }
+}
+
 TEST(IdentifyDecay, MassGivesStiffnessAndDamping) {
   DecaySimulation sim;
   sim.natural_frequency_hz = 5.0;

@@ -226,6 +226,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   const std::vector<double>& x_all = rec.channels[channel].values;
   const std::size_t n = std::min(x_all.size(), rec.time_s.size());
   constexpr std::size_t kMinSamples = 16;
+  constexpr std::size_t kShortWindow = std::size_t{1} << 12;  // see section 6
   if (n < kMinSamples) {
     return make_error(ErrorCode::kNotIdentifiable,
                       "too few samples for a free decay: " + std::to_string(n) + ", need at least " +
@@ -470,6 +471,24 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     }
     // Without oscillation the slow exponential's tail still informs; cut only a long flat tail.
     k_end = std::min(n, last + 3 * (last - k0) + kMinSamples);
+  }
+  // A short window saves no time and loses information: at low SNR the rules above judge from
+  //    peaks and excursions that noise hides, and end the window where the decay still informs
+  //    (at 10 dB, zeta = 0.2 and 100 samples a period they kept 64 of 398 samples, with gross
+  //    errors the whole record's likelihood rejects). Up to 2^12 samples from the start (the
+  //    size of the fit's own subset), the window runs on to the end of the record, or to a
+  //    period before a new event: an excursion beyond 6 noise std, which noise alone practically
+  //    never makes (a second hit).
+  if (sigma > 0.0) {
+    const std::size_t k_max = std::min(n, k0 + kShortWindow);
+    std::size_t k = k_end;
+    while (k < k_max && !(std::abs(dev(k)) > 6.0 * sigma)) ++k;
+    const auto back = static_cast<std::size_t>(std::isfinite(f_dom) ? fs / f_dom : 16.0);
+    if (k == k_max) {
+      k_end = std::max(k_end, k_max);
+    } else if (k > k_end + back) {
+      k_end = k - back;
+    }
   }
   k_end = std::max(k_end, std::min(n, k0 + 4 * kMinSamples));
   const std::span<const double> tw(t_all.data() + k0, k_end - k0);
