@@ -293,7 +293,8 @@ TEST(IdentifyDecay, LightDampingAt10dBIsFittedOverTheWholeRingDown) {
 // 0.2 at 100 samples a period, 5 time constants long (398 samples): each fitted over the whole
 // record, none in error by 10 bounds, and R = RMSE / CRLB near the 1.07 / 1.04 of the
 // maximum-likelihood fit of the whole record started at the truth (bench/RESULTS.md). With the
-// window ending where the excursions stop, R was 2.9 / 2.8 with 3 % gross errors.
+// window ending where the excursions stop (about 64 samples), R on these records was 8.2 / 8.1,
+// with gross errors.
 TEST(IdentifyDecay, HeavyDampingAt10dBKeepsTheTailThatInforms) {
   DecaySimulation s;
   s.natural_frequency_hz = 10.0;

@@ -472,11 +472,11 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     // Without oscillation the slow exponential's tail still informs; cut only a long flat tail.
     k_end = std::min(n, last + 3 * (last - k0) + kMinSamples);
   }
-  // A short window saves no time and loses information: at low SNR the rules above judge from
-  //    peaks and excursions that noise hides, and end the window where the decay still informs
-  //    (at 10 dB, zeta = 0.2 and 100 samples a period they kept 64 of 398 samples, with gross
-  //    errors the whole record's likelihood rejects). Up to 2^12 samples from the start (the
-  //    size of the fit's own subset), the window runs on to the end of the record, or to a
+  //    A short window saves no time and loses information: at low SNR the rules above judge
+  //    from peaks and excursions that noise hides, and end the window where the decay still
+  //    informs (at 10 dB, zeta = 0.2 and 100 samples a period they kept 64 of 398 samples, with
+  //    gross errors the whole record's likelihood rejects). Up to 2^12 samples from the start
+  //    (the size of the fit's own subset), the window runs on to the end of the record, or to a
   //    period before a new event: an excursion beyond 6 noise std, which noise alone practically
   //    never makes (a second hit).
   if (sigma > 0.0) {
