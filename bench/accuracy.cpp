@@ -510,11 +510,17 @@ struct Stats {
   }
 };
 
-// A usable estimate (valid, finite) with an error beyond kOutlierCrlbs bounds in f_n or zeta.
+// Errors beyond kOutlierCrlbs bounds in f_n or zeta (each only where the estimator gives it).
+bool beyond_bounds(const Point& p, double error_fn, double error_zeta, bool has_fn = true,
+                   bool has_zeta = true) {
+  return (has_fn && std::abs(error_fn) > kOutlierCrlbs * p.crlb.std_fn_hz) ||
+         (has_zeta && std::abs(error_zeta) > kOutlierCrlbs * p.crlb.std_zeta);
+}
+
+// A usable estimate (valid, finite) that is an outlier by its error.
 bool gross_error(const Point& p, const EstValue& e) {
   return e.valid && std::isfinite(e.fn) && std::isfinite(e.zeta) &&
-         (std::abs(e.fn - kFn) > kOutlierCrlbs * p.crlb.std_fn_hz ||
-          std::abs(e.zeta - p.zeta) > kOutlierCrlbs * p.crlb.std_zeta);
+         beyond_bounds(p, e.fn - kFn, e.zeta - p.zeta);
 }
 
 Stats compute_stats(const Point& p, const std::vector<Realisation>& reps, const std::string& method,
@@ -551,9 +557,7 @@ Stats compute_stats(const Point& p, const std::vector<Realisation>& reps, const 
     const double ef = e->fn - fn0, ez = e->zeta - z0;
     if (has_fn) sf += ef, sf2 += ef * ef;
     if (has_zeta) sz += ez, sz2 += ez * ez;
-    const bool big = (has_fn && std::abs(ef) > kOutlierCrlbs * cf) ||
-                     (has_zeta && std::abs(ez) > kOutlierCrlbs * cz);
-    if (big) {
+    if (beyond_bounds(p, ef, ez, has_fn, has_zeta)) {
       ++s.gross;
     } else {
       ++n_clean;
@@ -1112,10 +1116,8 @@ int main(int argc, char** argv) {
     // Only estimators of f_n or zeta (spectrum_peak reports f_d only).
     std::erase_if(d.methods,
                   [&](const std::string& m) { return !has_fn.count(m) && !has_z.count(m); });
-    const bool with_reference = std::any_of(d.reps.begin(), d.reps.end(), [](const auto& pr) {
-      return std::any_of(pr.begin(), pr.end(), [](const Realisation& r) { return r.reference; });
-    });
-    for (const char* m : {with_reference ? kReference : nullptr, "recommended"}) {
+    // Decays carry the reference fit (run_one sets it for every realisation).
+    for (const char* m : {dom == Domain::kDecay ? kReference : nullptr, "recommended"}) {
       if (m == nullptr) continue;
       d.methods.push_back(m);
       has_fn.insert(m);

@@ -667,55 +667,59 @@ int main(int argc, char** argv) {
               fmt("worst %.2f x (%s)", worst, where.c_str()),
               worst <= 2.0 ? "met" : "**NOT met**"});
   }
+  // Smallest and largest time per sample over the rows of case `name` from `from` samples up,
+  // with the time of a row given by `seconds` (NaN: the row is left out).
+  struct PerSample {
+    double lo = INFINITY, hi = 0;
+    std::size_t nlo = 0, nhi = 0, count = 0;
+  };
+  const auto per_sample = [&rows](const char* name, std::size_t from, auto seconds) {
+    PerSample out;
+    for (const Row& r : rows) {
+      const double t = seconds(r);
+      if (r.c.name != name || r.c.samples < from || !std::isfinite(t)) continue;
+      const double ns = 1e9 * t / double(r.c.samples);
+      ++out.count;
+      if (ns < out.lo) out.lo = ns, out.nlo = r.c.samples;
+      if (ns > out.hi) out.hi = ns, out.nhi = r.c.samples;
+    }
+    return out;
+  };
   // Time per sample: the target over 100 k .. the largest N, and (to tell a fixed start-up cost
   // from growth that is worse than linear) over 1 M .. the largest N.
   for (const std::size_t from : {std::size_t{100000}, std::size_t{1000000}}) {
     for (const char* name : {"common", "hard"}) {
-      double lo = INFINITY, hi = 0, clo = INFINITY, chi = 0;
-      std::size_t nlo = 0, nhi = 0, count = 0;
-      for (const Row& r : rows) {
-        if (r.c.name != name || r.c.samples < from || !std::isfinite(r.sdof.wall_s)) continue;
-        const double ns = 1e9 * r.sdof.wall_s / double(r.c.samples),
-                     cns = 1e9 * r.sdof.user_s / double(r.c.samples);
-        ++count;
-        if (ns < lo) lo = ns, nlo = r.c.samples;
-        if (ns > hi) hi = ns, nhi = r.c.samples;
-        clo = std::min(clo, cns);
-        chi = std::max(chi, cns);
-      }
-      if (count < 2) continue;
+      const PerSample w = per_sample(name, from, [](const Row& r) { return r.sdof.wall_s; });
+      const PerSample c = per_sample(name, from, [](const Row& r) {
+        return std::isfinite(r.sdof.wall_s) ? r.sdof.user_s : kNaN;
+      });
+      if (w.count < 2) continue;
       // Falling time per sample is a fixed cost spread over more samples, rising is growth.
-      const bool falling = nhi < nlo;
+      const bool falling = w.nhi < w.nlo;
       tt.add({fmt("time per sample roughly constant from %s up (%s; max / min <= 2)",
                   human_n(from).c_str(), name),
-              fmt("wall %.0f ns (%s) .. %.0f ns (%s): %.2f x; CPU %.0f .. %.0f ns: %.2f x%s", lo,
-                  human_n(nlo).c_str(), hi, human_n(nhi).c_str(), hi / lo, clo, chi, chi / clo,
-                  hi / lo > 2.0 && falling
+              fmt("wall %.0f ns (%s) .. %.0f ns (%s): %.2f x; CPU %.0f .. %.0f ns: %.2f x%s", w.lo,
+                  human_n(w.nlo).c_str(), w.hi, human_n(w.nhi).c_str(), w.hi / w.lo, c.lo, c.hi,
+                  c.hi / c.lo,
+                  w.hi / w.lo > 2.0 && falling
                       ? " (largest at the smallest N: a fixed cost, not growth with N)"
                       : ""),
-              both(hi / lo <= 2.0, chi / clo <= 2.0)});
+              both(w.hi / w.lo <= 2.0, c.hi / c.lo <= 2.0)});
     }
   }
   // The same over the library's own pipeline in one process (what lab software that links
   // libsdofid pays a record: no process start; FFT plans cached, as in a batch).
   for (const char* name : {"common", "hard"}) {
-    double lo = INFINITY, hi = 0;
-    std::size_t nlo = 0, nhi = 0, count = 0;
-    for (const Row& r : rows) {
-      const double t = r.stages.parse_s + r.stages.prep_s + r.stages.fit_s;
-      if (r.c.name != name || r.c.samples < 100000 || !std::isfinite(t)) continue;
-      const double ns = 1e9 * t / double(r.c.samples);
-      ++count;
-      if (ns < lo) lo = ns, nlo = r.c.samples;
-      if (ns > hi) hi = ns, nhi = r.c.samples;
-    }
-    if (count < 2) continue;
+    const PerSample w = per_sample(name, 100000, [](const Row& r) {
+      return r.stages.parse_s + r.stages.prep_s + r.stages.fit_s;
+    });
+    if (w.count < 2) continue;
     tt.add({fmt("(the library in one process) time per sample from 100 k up (%s; max / min <= 2)",
                 name),
             fmt("read_csv + to_time_record + identify_free_decay, wall: %.0f ns (%s) .. %.0f ns "
                 "(%s): %.2f x",
-                lo, human_n(nlo).c_str(), hi, human_n(nhi).c_str(), hi / lo),
-            hi / lo <= 2.0 ? "met" : "**NOT met**"});
+                w.lo, human_n(w.nlo).c_str(), w.hi, human_n(w.nhi).c_str(), w.hi / w.lo),
+            w.hi / w.lo <= 2.0 ? "met" : "**NOT met**"});
   }
   {
     double worst = INFINITY, worst_cpu = INFINITY;
