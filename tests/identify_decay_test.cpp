@@ -396,6 +396,13 @@ TEST(IdentifyDecay, RefusesRecordsWithoutADecay) {
   auto flat = identify_free_decay(make_record(std::vector<double>(100, 2.0), 100), 0);
   ASSERT_FALSE(flat);
   EXPECT_EQ(flat.error().code, ErrorCode::kNotIdentifiable);
+  EXPECT_NE(flat.error().message.find("constant (2)"), std::string::npos) << flat.error().message;
+  // Constant but for the last sample: not called constant (refused for another reason).
+  std::vector<double> step(100, 2.0);
+  step.back() = 2.5;
+  auto last = identify_free_decay(make_record(step, 100), 0);
+  ASSERT_FALSE(last);
+  EXPECT_EQ(last.error().message.find("constant"), std::string::npos) << last.error().message;
   // Too few samples.
   auto few = identify_free_decay(make_record({1, 0.5, -0.2, 0.1}, 100), 0);
   ASSERT_FALSE(few);

@@ -86,7 +86,8 @@ TEST(Spectrum, WindowValues) {
 }
 
 // The spectrum is |DFT| of the mean-free signal times window_value, on the padded grid (the
-// window is computed by rotation there, checked here against window_value at every length).
+// window is computed in blocks of 64 there, checked here against window_value at every length,
+// at block edges and at the trailing window's middle).
 TEST(Spectrum, IsTheDftOfTheWindowedSignal) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> noise(0.0, 1.0);

@@ -238,11 +238,16 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     return make_error(ErrorCode::kMalformedInput, "the sample rate is not positive", rec.source);
   }
   const std::span<const double> t_all(rec.time_s.data(), n);
-  const auto [xmin, xmax] = std::minmax_element(x_all.begin(), x_all.begin() + static_cast<std::ptrdiff_t>(n));
-  if (!(*xmax > *xmin)) {
-    return make_error(ErrorCode::kNotIdentifiable,
-                      "the signal is constant (" + fmt("%g", *xmin) + "): nothing oscillates or decays",
-                      rec.source);
+  // Constant when no sample differs from the first (found at once in a signal that varies,
+  // where a scan for the extremes would read the whole record).
+  const auto first_other =
+      std::find_if(x_all.begin() + 1, x_all.begin() + static_cast<std::ptrdiff_t>(n),
+                   [x0 = x_all[0]](double v) { return v != x0; });
+  if (first_other == x_all.begin() + static_cast<std::ptrdiff_t>(n)) {
+    return make_error(
+        ErrorCode::kNotIdentifiable,
+        "the signal is constant (" + fmt("%g", x_all[0]) + "): nothing oscillates or decays",
+        rec.source);
   }
 
   Identification id;

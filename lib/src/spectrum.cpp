@@ -1,6 +1,7 @@
 #include "sdofid/spectrum.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <complex>
@@ -36,21 +37,35 @@ Spectrum amplitude_spectrum(std::span<const double> x, double fs, const Spectrum
   double mean = 0.0;
   for (double v : x) mean += v;
   mean /= static_cast<double>(n);
-  // window_value's cosine by rotation, re-seeded every 64 samples: a cos call per sample would
-  // cost more than the FFT.
-  const double theta = n > 1 ? kTwoPi / static_cast<double>(n - 1) : 0.0;
-  const std::complex<double> step = std::polar(1.0, theta);
-  std::complex<double> rot;
-  for (std::size_t i = 0; i < n; ++i) {
-    rot = i % 64 == 0 ? std::polar(1.0, theta * static_cast<double>(i)) : rot * step;
-    double w = 1.0;
-    if (options.window == SpectrumOptions::Window::kHann ||
-        (options.window == SpectrumOptions::Window::kTrailingHann && 2 * i > n - 1)) {
-      w = 0.5 - 0.5 * rot.real();  // trailing half: 0.5 + 0.5 cos(2 pi (u - 1/2))
-    }
-    s.window_energy += w * w;
-    in[i] = (x[i] - mean) * w;
+  // The window's first sample that tapers: all of them (Hann), those past the middle (trailing
+  // Hann: 0.5 + 0.5 cos(2 pi (u - 1/2)) there), or none.
+  const std::size_t taper_from = options.window == SpectrumOptions::Window::kHann ? 0
+                                 : options.window == SpectrumOptions::Window::kTrailingHann
+                                     ? (n - 1) / 2 + 1
+                                     : n;
+  for (std::size_t i = 0; i < taper_from; ++i) in[i] = x[i] - mean;
+  // w_i = 0.5 - 0.5 cos(theta i) in blocks of 64: cos(theta (b + j)) = Re(e^{i theta b}
+  // e^{i theta j}), one coarse factor a block and 64 fine ones for all, so a cos call per
+  // sample (which would cost more than the FFT) is not needed, and the inner loop vectorises.
+  constexpr std::size_t kBlock = 64;
+  const double theta = kTwoPi / static_cast<double>(n - 1);
+  std::array<double, kBlock> fine_cos{}, fine_sin{}, w{};
+  for (std::size_t j = 0; j < kBlock; ++j) {
+    fine_cos[j] = std::cos(theta * static_cast<double>(j));
+    fine_sin[j] = std::sin(theta * static_cast<double>(j));
   }
+  // Four partial sums: one would chain every addition to the one before.
+  std::array<double, 4> energy{};
+  for (std::size_t b = taper_from - taper_from % kBlock; b < n; b += kBlock) {
+    const double c = std::cos(theta * static_cast<double>(b));
+    const double sn = std::sin(theta * static_cast<double>(b));
+    const std::size_t lo = std::max(b, taper_from) - b, hi = std::min(n - b, kBlock);
+    for (std::size_t j = lo; j < hi; ++j) w[j] = 0.5 - 0.5 * (c * fine_cos[j] - sn * fine_sin[j]);
+    for (std::size_t j = lo; j < hi; ++j) in[b + j] = (x[b + j] - mean) * w[j];
+    for (std::size_t j = lo; j < hi; ++j) energy[j % 4] += w[j] * w[j];
+  }
+  s.window_energy =
+      static_cast<double>(taper_from) + (energy[0] + energy[1]) + (energy[2] + energy[3]);
   std::fill(in + n, in + nfft, 0.0);
   fft.forward();
   const std::size_t bins = nfft / 2 + 1;
