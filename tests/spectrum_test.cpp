@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <thread>
@@ -72,6 +73,57 @@ TEST(Spectrum, WhiteNoisePowerIsSigmaSquaredTimesWindowEnergy) {
       EXPECT_NEAR(power / (0.25 * s.window_energy), 1.0, 0.05) << pad;
     }
   }
+}
+
+// The spectrum a decay pipeline sees of a record whose decay (zeta = 0.02 at 50 Hz, 40 dB)
+// ends early in 2^16 samples at 10 kHz: its skirt carries a noise bump every few lines, and
+// only a second resonance stands out of it.
+TEST(Spectrum, ProminenceTellsASecondModeFromASkirtBump) {
+  const double fs = 1e4, w1 = 2 * kPi * 50.0, zeta = 0.02;
+  const std::size_t n = std::size_t{1} << 16;
+  for (const bool second : {false, true}) {
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> noise(0.0, 0.01);
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double t = static_cast<double>(i) / fs;
+      x[i] = std::exp(-zeta * w1 * t) * std::cos(w1 * t) + noise(rng);
+      if (second) x[i] += 0.1 * std::exp(-0.01 * 2 * kPi * 66.0 * t) * std::cos(2 * kPi * 66.0 * t);
+    }
+    SpectrumOptions o;
+    o.window = SpectrumOptions::Window::kTrailingHann;
+    o.zero_pad_factor = 1;
+    const Spectrum s = amplitude_spectrum(x, fs, o);
+    const auto peaks = spectral_peaks(s, 1.0, fs / 2, 60, 0.0);
+    ASSERT_FALSE(peaks.empty());
+    ASSERT_NEAR(peaks.front().frequency_hz, 50.0, 0.5);
+    // Maxima 62-70 Hz above 3 % of the main peak: without the second mode all on the skirt
+    // (still about 8 % of the peak 12 Hz away); with it, its own peak among them.
+    std::size_t skirt = 0, mode = 0;
+    for (const auto& p : peaks) {
+      if (p.frequency_hz < 62.0 || p.frequency_hz > 70.0) continue;
+      if (p.magnitude < 0.03 * peaks.front().magnitude) continue;
+      const double r = peak_prominence(s, p.bin, peaks.front().bin);
+      if (!second) {
+        EXPECT_LT(r, 1.5) << p.frequency_hz;
+        ++skirt;
+      } else if (std::abs(p.frequency_hz - 66.0) < 0.2) {
+        EXPECT_GT(r, 2.0) << p.frequency_hz;
+        ++mode;
+      }
+    }
+    EXPECT_EQ(mode, second ? 1u : 0u);
+    if (!second) {
+      EXPECT_GE(skirt, 3u);  // the case the rule is for
+    }
+  }
+  // Neighbouring lines have nothing between them; a bin out of range has no prominence.
+  Spectrum s;
+  s.frequency_hz = {0.0, 1.0, 2.0};
+  s.magnitude = {1.0, 0.5, 2.0};
+  EXPECT_DOUBLE_EQ(peak_prominence(s, 2, 0), 4.0);
+  EXPECT_EQ(peak_prominence(s, 1, 2), std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(peak_prominence(s, 3, 0)));
 }
 
 TEST(Spectrum, WindowValues) {

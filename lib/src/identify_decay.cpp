@@ -389,6 +389,10 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
         harmonic = std::round(ratio);
         continue;
       }
+      // A maximum on the dominant peak's skirt (its leakage, which falls monotonically away
+      // from it, has a noise bump every few lines) is no mode: a mode's peak rises at least
+      // twice above the lowest line between it and the dominant peak (a prominence of 6 dB).
+      if (peak_prominence(spec, p.bin, speaks.front().bin) < 2.0) continue;
       bool near_other = false;
       for (const auto& e : extra) near_other |= std::abs(e.natural_frequency_hz - p.frequency_hz) < 0.25 * p.frequency_hz;
       if (near_other) continue;

@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <complex>
+#include <limits>
 
 #include "fft.hpp"
 #include "sdofid/oscillator.hpp"
@@ -132,6 +133,17 @@ std::vector<SpectralPeak> spectral_peaks(const Spectrum& s, double low_hz, doubl
     std::erase_if(peaks, [floor](const SpectralPeak& p) { return p.magnitude < floor; });
   }
   return peaks;
+}
+
+double peak_prominence(const Spectrum& s, std::size_t bin, std::size_t other) noexcept {
+  const std::size_t n = s.magnitude.size();
+  if (bin >= n || other >= n) return std::numeric_limits<double>::quiet_NaN();
+  const std::size_t lo = std::min(bin, other), hi = std::max(bin, other);
+  if (hi - lo < 2) return std::numeric_limits<double>::infinity();
+  const auto first = s.magnitude.begin() + static_cast<std::ptrdiff_t>(lo + 1);
+  const double dip =
+      *std::min_element(first, s.magnitude.begin() + static_cast<std::ptrdiff_t>(hi));
+  return dip > 0.0 ? s.magnitude[bin] / dip : std::numeric_limits<double>::infinity();
 }
 
 std::vector<double> bandpass(std::span<const double> x, double fs, double low_hz, double high_hz,

@@ -47,6 +47,14 @@ struct SpectralPeak {
                                                        double high_hz, std::size_t max_peaks = 8,
                                                        double min_ratio = 0.01);
 
+/// How far line `bin` of `s` rises above the lowest line strictly between it and line
+/// `other`: magnitude[bin] / min(magnitude[k], k between the two). Two maxima of separate
+/// resonances have a dip between them; a noise bump on the skirt of a stronger peak (its
+/// leakage, falling monotonically away from it) has a ratio near 1. Infinite when no line lies
+/// between, or the lowest is zero; NaN when a bin is out of range.
+[[nodiscard]] double peak_prominence(const Spectrum& s, std::size_t bin,
+                                     std::size_t other) noexcept;
+
 /// Zero-phase band-pass by FFT: keeps [low_hz, high_hz] with raised-cosine edges of
 /// `edge_fraction` of the band width; the signal is padded to avoid circular wrap.
 [[nodiscard]] std::vector<double> bandpass(std::span<const double> x, double sample_rate_hz,
