@@ -29,7 +29,7 @@ double median(std::span<const double> v) {
     for (const double x : v) {  // branch-free: the comparisons are unpredictable on noise
       below += static_cast<std::size_t>(x < lo);
       inside[count] = x;
-      count += static_cast<std::size_t>(x >= lo && x <= hi);
+      count += static_cast<std::size_t>((x >= lo) & (x <= hi));  // &, not &&: no branch
     }
     if (below <= mid && mid < below + count) {
       double* const k = inside.get() + (mid - below);
