@@ -111,7 +111,7 @@ TEST(Peaks, WideRefinementKeepsPeakRatiosOfANoiseFreeDecay) {
   const Ringing r(4000);
   PeakOptions o;
   o.hysteresis = 0.01;
-  o.noise_std = 1e-3;
+  o.crest_fit = true;
   const auto peaks = find_half_cycle_peaks(r.t, r.x, o);
   ASSERT_GE(peaks.size(), 30u);
   for (std::size_t k = 0; k < peaks.size(); ++k) {
@@ -138,7 +138,7 @@ TEST(Peaks, WideRefinementBeatsThreePointsInNoise) {
     PeakOptions o;
     o.hysteresis = 0.03;
     const auto three = find_half_cycle_peaks(r.t, r.x, o);
-    o.noise_std = 0.01;
+    o.crest_fit = true;
     const auto wide = find_half_cycle_peaks(r.t, r.x, o);
     ASSERT_EQ(three.size(), wide.size());
     for (std::size_t k = 0; k < wide.size(); ++k) {

@@ -452,7 +452,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     po.baseline = po.baseline_slope_per_s = 0.0;
   }
   po.hysteresis = std::max(3.0 * p_sigma, 1e-9 * amp0);
-  po.noise_std = p_sigma;
+  po.crest_fit = true;  // a measured record has noise; the fit's own error cancels in ratios
   std::vector<Peak> peaks = find_half_cycle_peaks(t_win0, p_sig, po);
   // Peaks near the noise are biased upwards (THEORY.md section 7): keep those well above it.
   const auto weak = std::find_if(peaks.begin(), peaks.end(), [&](const Peak& p) {

@@ -21,18 +21,19 @@ Peak refine(std::span<const double> t, const Y& y, std::size_t k) {
   return p;
 }
 
-// Least-squares parabola y = c0 + c1 u + c2 u^2 (u = i - k, in samples) through the samples
-// within m of k, recentred once on its vertex; the three-point refinement where the fit has the
-// wrong curvature or its vertex lies outside the samples it used.
+// Least-squares parabola y = c0 + c1 u + c2 u^2 (u = i - centre, in samples) through the
+// samples within m of the centre, k and then once more the sample nearest its vertex; the
+// three-point refinement where the fit has the wrong curvature or its vertex lies outside the
+// samples it used. n: the record's length.
 template <class Y>
 Peak refine_wide(std::span<const double> t, const Y& y, std::size_t k, std::size_t m,
-                 std::size_t lo, std::size_t hi) {
+                 std::size_t n) {
   const Peak three = refine(t, y, k);
   const double sign = y[k] >= 0.0 ? 1.0 : -1.0;
   std::size_t centre = k;
   for (int pass = 0; pass < 2; ++pass) {
-    const std::size_t a = centre > lo + m ? centre - m : lo;
-    const std::size_t b = std::min(hi, centre + m + 1);  // [a, b)
+    const std::size_t a = centre > m ? centre - m : 0;
+    const std::size_t b = std::min(n, centre + m + 1);  // [a, b)
     if (b - a < 5) return three;
     double s[5] = {0, 0, 0, 0, 0}, r[3] = {0, 0, 0};  // sums of u^p and of y u^p
     for (std::size_t i = a; i < b; ++i) {
@@ -65,9 +66,8 @@ Peak refine_wide(std::span<const double> t, const Y& y, std::size_t k, std::size
     // Time by the mean sample spacing of the samples used (a uniform record: exact).
     const double dt = (t[b - 1] - t[a]) / static_cast<double>(b - 1 - a);
     Peak p;
-    p.index = static_cast<std::size_t>(
-        std::clamp<long>(static_cast<long>(centre) + std::lround(u_top), static_cast<long>(lo),
-                         static_cast<long>(hi - 1)));
+    p.index = static_cast<std::size_t>(std::clamp<long>(
+        static_cast<long>(centre) + std::lround(u_top), 0, static_cast<long>(n) - 1));
     p.time_s = t[centre] + u_top * dt;
     p.value = c0 - c1 * c1 / (4.0 * c2);
     return p;
@@ -90,8 +90,7 @@ std::vector<Peak> find_half_cycle_peaks(std::span<const double> time_s, std::spa
   } const y{time_s, x, options.baseline, options.baseline_slope_per_s};
   const double h = std::abs(options.hysteresis);
 
-  constexpr std::size_t kWideLobe = 12;  // samples; see PeakOptions::noise_std
-  const bool wide = options.noise_std > 0.0;
+  constexpr std::size_t kWideLobe = 12;  // samples; see PeakOptions::crest_fit
   int sign = 0;          // lobe we are in: +1, -1, or 0 before the first crossing of +-h
   std::size_t best = 0;  // extremum of the current lobe
   std::size_t lobe = 0;  // where the current lobe began (its crossing of +-h)
@@ -104,8 +103,8 @@ std::vector<Peak> find_half_cycle_peaks(std::span<const double> time_s, std::spa
     // The lobe between its crossings of +-h: at most the half-cycle, so a sixth of it is at
     // most +-30 deg of phase.
     const std::size_t length = end - lobe;
-    if (wide && length >= kWideLobe) {
-      peaks.push_back(refine_wide(time_s, y, k, length / 6, 0, n));
+    if (options.crest_fit && length >= kWideLobe) {
+      peaks.push_back(refine_wide(time_s, y, k, length / 6, n));
     } else {
       peaks.push_back(refine(time_s, y, k));
     }

@@ -22,19 +22,20 @@ struct PeakOptions {
   double hysteresis = 0.0;
   /// Slope of the equilibrium line (a drifting sensor), signal units per second.
   double baseline_slope_per_s = 0.0;
-  /// Std of the white noise on x, in its units; 0 (the default): none to speak of. With
-  /// noise, an extremum of a lobe of at least 12 samples is refined by the least-squares
-  /// parabola through the samples within a sixth of the lobe (+-30 deg of phase) of it, not
-  /// through three: with many samples a period, noise moves the largest sample and a
-  /// three-point vertex by far more than that fit's own error, a height low by 3 a^4 / 840 of
-  /// the amplitude (a = pi / 6: 2.7e-4), the same for every peak, so their ratios keep it out.
-  double noise_std = 0.0;
+  /// Refine the extremum of a lobe of at least 12 samples by the least-squares parabola
+  /// through the samples within a sixth of the lobe (+-30 deg of phase) of it, not through
+  /// three. For noisy records sampled many times a period: there noise moves the largest sample
+  /// and a three-point vertex by far more than this fit's own error, a height low by
+  /// 3 a^4 / 840 of the amplitude (a = pi / 6: 2.7e-4) and a time shifted by the envelope's
+  /// tilt of the crest (8e-5 of the period at zeta = 0.01), the same for every peak, so that
+  /// their ratios and spacings keep it out.
+  bool crest_fit = false;
 };
 
 /// One extremum per half-cycle: the record is split at crossings of the baseline
 /// (with hysteresis), the largest |x - baseline| of each lobe is taken and refined by the
 /// parabola through it and its two neighbours (sub-sample time and value), or through the
-/// samples around it (see PeakOptions::noise_std).
+/// samples around it (PeakOptions::crest_fit).
 /// Positive lobes give maxima (value > 0), negative lobes minima (value < 0), in time order.
 [[nodiscard]] std::vector<Peak> find_half_cycle_peaks(std::span<const double> time_s,
                                                       std::span<const double> x,
