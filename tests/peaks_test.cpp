@@ -105,9 +105,9 @@ struct Ringing {
   }
 };
 
-// Without noise the wide fit changes each height by the same small part (2.7e-4 at most), so
+// Without noise the crest fit changes each height by the same small part (2.7e-4 at most), so
 // the ratios of successive peaks, which the log decrement takes, stay exact.
-TEST(Peaks, WideRefinementKeepsPeakRatiosOfANoiseFreeDecay) {
+TEST(Peaks, CrestFitKeepsPeakRatiosOfANoiseFreeDecay) {
   const Ringing r(4000);
   PeakOptions o;
   o.hysteresis = 0.01;
@@ -128,9 +128,9 @@ TEST(Peaks, WideRefinementKeepsPeakRatiosOfANoiseFreeDecay) {
   }
 }
 
-// With noise at 40 dB the three samples round a crest (200 a cycle) hardly curve: the wide fit
+// With noise at 40 dB the three samples round a crest (200 a cycle) hardly curve: the crest fit
 // locates the extrema two to three times better, in time and in height.
-TEST(Peaks, WideRefinementBeatsThreePointsInNoise) {
+TEST(Peaks, CrestFitBeatsThreePointsInNoise) {
   double se3_t = 0.0, sew_t = 0.0, se3_x = 0.0, sew_x = 0.0;
   std::size_t count = 0;
   for (unsigned seed = 1; seed <= 20; ++seed) {

@@ -26,8 +26,8 @@ Peak refine(std::span<const double> t, const Y& y, std::size_t k) {
 // three-point refinement where the fit has the wrong curvature or its vertex lies outside the
 // samples it used. n: the record's length.
 template <class Y>
-Peak refine_wide(std::span<const double> t, const Y& y, std::size_t k, std::size_t m,
-                 std::size_t n) {
+Peak refine_crest(std::span<const double> t, const Y& y, std::size_t k, std::size_t m,
+                  std::size_t n) {
   const Peak three = refine(t, y, k);
   const double sign = y[k] >= 0.0 ? 1.0 : -1.0;
   std::size_t centre = k;
@@ -90,7 +90,7 @@ std::vector<Peak> find_half_cycle_peaks(std::span<const double> time_s, std::spa
   } const y{time_s, x, options.baseline, options.baseline_slope_per_s};
   const double h = std::abs(options.hysteresis);
 
-  constexpr std::size_t kWideLobe = 12;  // samples; see PeakOptions::crest_fit
+  constexpr std::size_t kCrestLobe = 12;  // samples; see PeakOptions::crest_fit
   int sign = 0;          // lobe we are in: +1, -1, or 0 before the first crossing of +-h
   std::size_t best = 0;  // extremum of the current lobe
   std::size_t lobe = 0;  // where the current lobe began (its crossing of +-h)
@@ -103,8 +103,8 @@ std::vector<Peak> find_half_cycle_peaks(std::span<const double> time_s, std::spa
     // The lobe between its crossings of +-h: at most the half-cycle, so a sixth of it is at
     // most +-30 deg of phase.
     const std::size_t length = end - lobe;
-    if (options.crest_fit && length >= kWideLobe) {
-      peaks.push_back(refine_wide(time_s, y, k, length / 6, n));
+    if (options.crest_fit && length >= kCrestLobe) {
+      peaks.push_back(refine_crest(time_s, y, k, length / 6, n));
     } else {
       peaks.push_back(refine(time_s, y, k));
     }
