@@ -58,16 +58,16 @@ Peak refine_crest(std::span<const double> t, const Y& y, std::size_t k, std::siz
     const double from = static_cast<double>(a) - static_cast<double>(centre);
     const double to = static_cast<double>(b - 1) - static_cast<double>(centre);
     if (!(u_top >= from && u_top <= to)) return three;
-    const auto shift = static_cast<long>(std::lround(u_top));
-    if (pass == 0 && shift != 0) {
-      centre = static_cast<std::size_t>(static_cast<long>(centre) + shift);
+    // The sample nearest the vertex: within [a, b), as the vertex is.
+    const auto nearest = static_cast<std::size_t>(static_cast<long>(centre) + std::lround(u_top));
+    if (pass == 0 && nearest != centre) {
+      centre = nearest;
       continue;
     }
     // Time by the mean sample spacing of the samples used (a uniform record: exact).
     const double dt = (t[b - 1] - t[a]) / static_cast<double>(b - 1 - a);
     Peak p;
-    p.index = static_cast<std::size_t>(std::clamp<long>(
-        static_cast<long>(centre) + std::lround(u_top), 0, static_cast<long>(n) - 1));
+    p.index = nearest;
     p.time_s = t[centre] + u_top * dt;
     p.value = c0 - c1 * c1 / (4.0 * c2);
     return p;
