@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 namespace sdofid {
 namespace {
@@ -68,6 +69,23 @@ TEST(Oscillator, FrfShapesAtResonance) {
   EXPECT_EQ(parse_frf_model("base_relative"), FrfModel::kBaseRelative);
   EXPECT_EQ(parse_frf_model("Transmitted-Force"), FrfModel::kTransmittedForce);
   EXPECT_FALSE(parse_frf_model("bogus").has_value());
+}
+
+TEST(Oscillator, NumeratorPowerIsTheLowFrequencySlope) {
+  // THEORY.md section 4: every shape tends to (i Omega)^p times a unit gain as Omega -> 0, so
+  // |H| / Omega^p -> 1 there, and |H| grows by 10^p per decade.
+  for (const auto m :
+       {FrfModel::kReceptance, FrfModel::kMobility, FrfModel::kAccelerance, FrfModel::kBaseRelative,
+        FrfModel::kTransmissibility, FrfModel::kEccentricMass, FrfModel::kTransmittedForce,
+        FrfModel::kSeismometer, FrfModel::kAccelerometer}) {
+    SCOPED_TRACE(std::string(to_string(m)));
+    const int p = numerator_power(m);
+    for (double z : {0.01, 0.5, 2.0}) {
+      const double lo = std::abs(frf_shape(m, 1e-5, z)), hi = std::abs(frf_shape(m, 1e-4, z));
+      EXPECT_NEAR(lo / std::pow(1e-5, p), 1.0, 1e-6);
+      EXPECT_NEAR(std::log10(hi / lo), p, 1e-6);
+    }
+  }
 }
 
 }  // namespace

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -18,6 +17,7 @@
 #include <mutex>
 #include <thread>
 
+#include "file_kind.hpp"
 #include "format.hpp"
 #include "sdofid/csv.hpp"
 #include "sdofid/frf.hpp"
@@ -27,17 +27,6 @@
 
 namespace sdofid {
 namespace {
-
-std::string lower_extension(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
-
-bool is_uff(const std::filesystem::path& p) {
-  const std::string e = lower_extension(p);
-  return e == ".uff" || e == ".unv" || looks_like_uff(p);
-}
 
 // A channel label of Identification::channel as a select_channel spec ("column 3" -> "3").
 std::string channel_spec(std::string_view label) {
@@ -201,7 +190,7 @@ PlotExtras load_plot_extras(const std::filesystem::path& path, const FileOptions
                             const Identification& id) {
   PlotExtras ex;
   try {
-    const bool uff = is_uff(path);
+    const bool uff = detail::is_uff_file(path);
     TimeRecordOptions to;
     to.sample_rate_hz = o.sample_rate_hz;
     if (id.kind == "frf") {
@@ -259,7 +248,7 @@ Expected<std::vector<std::filesystem::path>> list_records(const std::filesystem:
   for (; it != end; it.increment(ec)) {
     if (ec)
       return make_error(ErrorCode::kIo, "cannot list the directory: " + ec.message(), dir.string());
-    const std::string e = lower_extension(it->path());
+    const std::string e = detail::lower_extension(it->path());
     if ((e == ".csv" || e == ".uff" || e == ".unv") && it->is_regular_file(ec))
       out.push_back(it->path());
   }

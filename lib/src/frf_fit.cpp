@@ -19,20 +19,6 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMaxDamping = 3.0;
 constexpr double kMinDamping = 1e-8;
 
-// Omega exponent of the numerator (THEORY.md section 4): the residual terms' units.
-int numerator_power(FrfModel model) {
-  switch (model) {
-    case FrfModel::kReceptance:
-    case FrfModel::kAccelerometer:
-    case FrfModel::kTransmissibility:
-      return 0;
-    case FrfModel::kMobility:
-      return 1;
-    default:
-      return 2;
-  }
-}
-
 // shape(Omega; zeta) = N / D and its derivatives, D = 1 - Omega^2 + i 2 zeta Omega (section 4).
 struct ShapeEval {
   Complex h, dh_dw, dh_dz;

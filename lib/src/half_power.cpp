@@ -11,25 +11,6 @@ namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
-// The shape is |D|^2-like in f^2 after multiplying |H|^2 by Omega^(-2p) (THEORY.md section 4).
-int numerator_power(FrfModel model) {
-  switch (model) {
-    case FrfModel::kReceptance:
-    case FrfModel::kAccelerometer:
-    case FrfModel::kTransmissibility:
-      return 0;
-    case FrfModel::kMobility:
-      return 1;
-    case FrfModel::kAccelerance:
-    case FrfModel::kBaseRelative:
-    case FrfModel::kEccentricMass:
-    case FrfModel::kSeismometer:
-    case FrfModel::kTransmittedForce:
-      return 2;
-  }
-  return 0;
-}
-
 enum class Family { kOverD, kMobility, kOmega2OverD, kNumeric };
 
 Family family_of(FrfModel model) {

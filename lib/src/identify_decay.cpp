@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "fit_quality.hpp"
 #include "median.hpp"
 #include "sdofid/fit.hpp"
 #include "sdofid/identify.hpp"
@@ -843,14 +844,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   }
   id.recommended = fit_est;
 
-  id.fit.converged = f.converged;
-  id.fit.termination = f.termination;
-  id.fit.iterations = f.iterations;
-  id.fit.residuals = f.residuals;
-  id.fit.parameters = f.parameters;
-  id.fit.r_squared = f.r_squared;
-  id.fit.nrmse = f.nrmse;
-  id.fit.residual_rms = f.residual_rms;
+  id.fit = detail::fit_quality(f);
   if (!f.converged) id.warnings.push_back("the time-domain fit did not converge: " + f.termination);
   if (harmonic > 0.0) {
     id.warnings.push_back("the spectrum shows a harmonic at " + fmt("%.0f", harmonic) +

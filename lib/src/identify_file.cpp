@@ -1,8 +1,7 @@
 // identify_file: from a path to an identification, choosing the reader and the route.
-#include <algorithm>
-#include <cctype>
 #include <string>
 
+#include "file_kind.hpp"
 #include "sdofid/csv.hpp"
 #include "sdofid/frf.hpp"
 #include "sdofid/identify.hpp"
@@ -10,12 +9,6 @@
 
 namespace sdofid {
 namespace {
-
-std::string lower_extension(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
 
 Expected<Identification> from_uff(const std::filesystem::path& path, const FileOptions& o) {
   auto blocks = read_uff58(path);
@@ -59,8 +52,7 @@ Expected<Identification> identify_file(const std::filesystem::path& path, const 
   if (std::filesystem::is_directory(path, ec)) {
     return make_error(ErrorCode::kIo, "is a directory, not a record", path.string());
   }
-  const std::string ext = lower_extension(path);
-  if (ext == ".uff" || ext == ".unv" || looks_like_uff(path)) return from_uff(path, o);
+  if (detail::is_uff_file(path)) return from_uff(path, o);
 
   auto table = read_csv(path);
   if (!table) return std::unexpected(table.error());

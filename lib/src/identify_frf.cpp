@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "fit_quality.hpp"
 #include "median.hpp"
 #include "sdofid/frf_fit.hpp"
 #include "sdofid/half_power.hpp"
@@ -570,14 +571,7 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
               (real_gain ? " (G real: its fitted phase is consistent with 0 or 180 deg)" : "") +
               (sig.empty() ? "" : ", weighted by coherence") +
               (residual_terms ? ", with upper and lower residual terms" : "");
-    id.fit.converged = r.converged;
-    id.fit.termination = r.termination;
-    id.fit.iterations = r.iterations;
-    id.fit.residuals = r.residuals;
-    id.fit.parameters = r.parameters;
-    id.fit.r_squared = r.r_squared;
-    id.fit.nrmse = r.nrmse;
-    id.fit.residual_rms = r.residual_rms;
+    id.fit = detail::fit_quality(r);
     if (!r.converged) id.warnings.push_back("the FRF fit did not converge: " + r.termination);
     const double band_lo = f_band.front(), band_hi = f_band.back();
     if (!(r.natural_frequency_hz >= band_lo && r.natural_frequency_hz <= band_hi)) {

@@ -131,6 +131,24 @@ std::complex<double> frf_shape(FrfModel model, double w, double zeta) noexcept {
   return 1.0 / d;
 }
 
+int numerator_power(FrfModel model) noexcept {
+  switch (model) {
+    case FrfModel::kReceptance:
+    case FrfModel::kAccelerometer:
+    case FrfModel::kTransmissibility:
+      return 0;
+    case FrfModel::kMobility:
+      return 1;
+    case FrfModel::kAccelerance:
+    case FrfModel::kBaseRelative:
+    case FrfModel::kEccentricMass:
+    case FrfModel::kSeismometer:
+    case FrfModel::kTransmittedForce:
+      return 2;
+  }
+  return 0;
+}
+
 namespace {
 struct ModelName {
   FrfModel model;

@@ -122,16 +122,23 @@ std::vector<double> local_coherence(const std::vector<cplx>& x, const std::vecto
   return out;
 }
 
+// The number of samples of an input/output pair, which must match sample for sample.
+Expected<std::size_t> common_length(std::span<const double> input, std::span<const double> output) {
+  if (output.size() != input.size()) {
+    return make_error(ErrorCode::kInvalidArgument, "input and output have different lengths (" +
+                                                       std::to_string(input.size()) + " and " +
+                                                       std::to_string(output.size()) + " samples)");
+  }
+  return input.size();
+}
+
 }  // namespace
 
 Expected<FrfEstimate> estimate_frf(std::span<const double> input, std::span<const double> output,
                                    double sample_rate_hz, const FrfEstimateOptions& options) {
-  const std::size_t n = input.size();
-  if (output.size() != n) {
-    return make_error(ErrorCode::kInvalidArgument, "input and output have different lengths (" +
-                                                       std::to_string(n) + " and " +
-                                                       std::to_string(output.size()) + " samples)");
-  }
+  const auto length = common_length(input, output);
+  if (!length) return std::unexpected(length.error());
+  const std::size_t n = *length;
   if (n < 16) {
     return make_error(ErrorCode::kInvalidArgument,
                       "too few samples for an FRF estimate (" + std::to_string(n) + ", need 16)");
@@ -604,12 +611,9 @@ Expected<std::vector<double>> sweep_model_response(std::span<const double> input
 
 Expected<SweepFitResult> fit_sweep(std::span<const double> input, std::span<const double> output,
                                    double sample_rate_hz, const SweepFitOptions& options) {
-  const std::size_t n = input.size();
-  if (output.size() != n) {
-    return make_error(ErrorCode::kInvalidArgument, "input and output have different lengths (" +
-                                                       std::to_string(n) + " and " +
-                                                       std::to_string(output.size()) + " samples)");
-  }
+  const auto length = common_length(input, output);
+  if (!length) return std::unexpected(length.error());
+  const std::size_t n = *length;
   if (!has_time_domain_model(options.model)) {
     return make_error(ErrorCode::kInvalidArgument,
                       "the " + std::string(to_string(options.model)) +

@@ -66,6 +66,12 @@ enum class FrfModel {
 [[nodiscard]] std::complex<double> frf_shape(FrfModel model, double omega_ratio,
                                              double damping_ratio) noexcept;
 
+/// The exponent p of the Omega^p that the numerator of `model`'s shape tends to at low
+/// frequency (THEORY.md section 4): 0 for receptance, accelerometer and transmissibility, 1 for
+/// mobility, 2 for accelerance, base-relative, eccentric-mass, seismometer and transmitted force.
+/// |H| / Omega^p is |1 / D|-like, and residual terms in Omega^p carry the FRF's own units.
+[[nodiscard]] int numerator_power(FrfModel model) noexcept;
+
 /// "receptance", "mobility", "accelerance", "base-relative", "transmissibility",
 /// "eccentric-mass", "transmitted-force", "seismometer", "accelerometer"
 /// ('_' accepted for '-').
