@@ -510,6 +510,28 @@ std::string response_label(const Identification& id) {
   return id.channel.empty() ? std::string("response") : "response (" + id.channel + ")";
 }
 
+// Data minus the fitted time series (id.curves, same length), with the residual rms as rules.
+Panel residual_panel(const Identification& id, const std::string& fitted,
+                     const std::string& quantity) {
+  const Curves& c = id.curves;
+  Panel r;
+  r.title = "Residual: data \u2212 " + fitted;
+  r.x_label = "time [s]";
+  r.y_label = "residual (" + quantity + ")";
+  std::vector<double> res(c.x.size());
+  for (std::size_t i = 0; i < res.size(); ++i) res[i] = c.data[i] - c.fit[i];
+  Style s;
+  s.color = kResidual;
+  s.width = 1;
+  r.curves.push_back({c.x, std::move(res), s, ""});
+  if (std::isfinite(id.fit.residual_rms)) {
+    r.h_rules.push_back(
+        {id.fit.residual_rms, kRule, "\u00b1 residual rms " + fmt("%.3g", id.fit.residual_rms)});
+    r.h_rules.push_back({-id.fit.residual_rms, kRule, ""});
+  }
+  return r;
+}
+
 std::vector<Panel> free_decay_panels(const Identification& id, const PlotExtras& ex,
                                      std::vector<std::pair<int, int>>& layout) {
   std::vector<Panel> panels;
@@ -602,22 +624,8 @@ std::vector<Panel> free_decay_panels(const Identification& id, const PlotExtras&
     panels.push_back(std::move(p));
     layout.push_back({1, 1});
     if (c.fit.size() == c.x.size()) {
-      Panel r;
-      r.title = "Residual: data \u2212 fit";
-      r.x_label = "time [s]";
-      r.y_label = "residual (" + (id.channel.empty() ? std::string("response") : id.channel) + ")";
-      std::vector<double> res(c.x.size());
-      for (std::size_t i = 0; i < res.size(); ++i) res[i] = c.data[i] - c.fit[i];
-      Style s;
-      s.color = kResidual;
-      s.width = 1;
-      r.curves.push_back({c.x, std::move(res), s, ""});
-      if (std::isfinite(id.fit.residual_rms)) {
-        r.h_rules.push_back({id.fit.residual_rms, kRule,
-                             "\u00b1 residual rms " + fmt("%.3g", id.fit.residual_rms)});
-        r.h_rules.push_back({-id.fit.residual_rms, kRule, ""});
-      }
-      panels.push_back(std::move(r));
+      panels.push_back(
+          residual_panel(id, "fit", id.channel.empty() ? std::string("response") : id.channel));
       layout.push_back({1, 1});
     }
   }
@@ -893,22 +901,7 @@ std::vector<Panel> sweep_time_panels(const Identification& id,
   panels.push_back(std::move(p));
   layout.push_back({1, 1});
   if (c.fit.size() == c.x.size()) {
-    Panel r;
-    r.title = "Residual: data \u2212 model";
-    r.x_label = "time [s]";
-    r.y_label = "residual (" + out + ")";
-    std::vector<double> res(c.x.size());
-    for (std::size_t i = 0; i < res.size(); ++i) res[i] = c.data[i] - c.fit[i];
-    Style s;
-    s.color = kResidual;
-    s.width = 1;
-    r.curves.push_back({c.x, std::move(res), s, ""});
-    if (std::isfinite(id.fit.residual_rms)) {
-      r.h_rules.push_back(
-          {id.fit.residual_rms, kRule, "\u00b1 residual rms " + fmt("%.3g", id.fit.residual_rms)});
-      r.h_rules.push_back({-id.fit.residual_rms, kRule, ""});
-    }
-    panels.push_back(std::move(r));
+    panels.push_back(residual_panel(id, "model", out));
     layout.push_back({1, 1});
   }
   return panels;
