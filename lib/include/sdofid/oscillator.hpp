@@ -69,7 +69,7 @@ enum class FrfModel {
 /// The exponent p of the Omega^p that the numerator of `model`'s shape tends to at low
 /// frequency (THEORY.md section 4): 0 for receptance, accelerometer and transmissibility, 1 for
 /// mobility, 2 for accelerance, base-relative, eccentric-mass, seismometer and transmitted force.
-/// |H| / Omega^p is |1 / D|-like, and residual terms in Omega^p carry the FRF's own units.
+/// |H| / Omega^p -> 1 as Omega -> 0, and residual terms in Omega^p carry the FRF's own units.
 [[nodiscard]] int numerator_power(FrfModel model) noexcept;
 
 /// "receptance", "mobility", "accelerance", "base-relative", "transmissibility",
