@@ -96,6 +96,28 @@ TEST(FrfFit, MagnitudeOnly) {
   }
 }
 
+// ../shared/fuzz_findings/frf_subnormal_magnitude_segv.csv: magnitudes down to subnormals make
+// the magnitude-only cost's Jacobian NaN, Ceres stops the solve, and ceres::Covariance::Compute
+// (Ceres 2.1, DENSE_SVD) crashed inside Eigen's SVD when it was still called (Release
+// segfault). Now no covariance is computed after such a solve: no standard error is claimed.
+TEST(FrfFit, SubnormalMagnitudesGiveNoCovarianceInsteadOfACrash) {
+  const std::vector<double> f = {1.1522119983069332e-48, 6.787564532726175e+110,
+                                 1.357512906545235e+111, 2.0362693598178525e+111,
+                                 2.71502581309047e+111,  3.393782266363087e+111,
+                                 4.072538719635705e+111};
+  const std::vector<Complex> h = {0.0, 2.1959750671262587e-52, 4.5341139716478383e-305,
+                                  1.54307e-319, 0.0, 0.0, 1.204811103797039e-267};
+  for (FrfModel m : {FrfModel::kBaseRelative, FrfModel::kAccelerance, FrfModel::kEccentricMass,
+                     FrfModel::kTransmittedForce, FrfModel::kSeismometer}) {
+    FrfFitOptions o = start(m, 6.787564532726175e+110, 0.1);
+    o.magnitude_only = true;
+    auto r = fit_frf(f, h, {}, o);
+    if (!r) continue;  // a refusal is as good as no covariance
+    EXPECT_FALSE(r->covariance_ok) << to_string(m);
+    EXPECT_FALSE(r->converged) << to_string(m);
+  }
+}
+
 TEST(FrfFit, ConjugateConvention) {
   const double fn = 40.0, z = 0.02;
   Frf d = make_frf(FrfModel::kReceptance, fn, z, 1.0, 5.0, 8.0);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <numeric>
 
+#include "ceres_support.hpp"
 #include "median.hpp"
 
 namespace sdofid {
@@ -458,7 +459,7 @@ Expected<FrfFitResult> fit_frf(std::span<const double> frequency_hz,
     ceres::Covariance covariance(co);
     std::vector<std::pair<const double*, const double*>> pairs = {{theta.data(), theta.data()},
                                                                   {gain.data(), gain.data()}};
-    if (covariance.Compute(pairs, &problem)) {
+    if (detail::compute_covariance(covariance, pairs, problem, summary)) {
       double ct[4], cg[4] = {0, 0, 0, 0};
       covariance.GetCovarianceBlock(theta.data(), theta.data(), ct);
       covariance.GetCovarianceBlock(gain.data(), gain.data(), cg);

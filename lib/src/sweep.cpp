@@ -19,6 +19,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <utility>
 
+#include "ceres_support.hpp"
 #include "fft.hpp"
 #include "median.hpp"
 
@@ -773,7 +774,7 @@ Expected<SweepFitResult> fit_sweep(std::span<const double> input, std::span<cons
   co.num_threads = 1;
   ceres::Covariance covariance(co);
   std::vector<std::pair<const double*, const double*>> blocks{{x.data(), x.data()}};
-  if (covariance.Compute(blocks, &problem)) {
+  if (detail::compute_covariance(covariance, blocks, problem, summary)) {
     std::vector<double> c(np * np);
     if (covariance.GetCovarianceBlock(x.data(), x.data(), c.data())) {
       const double s2 = ss_res / dof;
