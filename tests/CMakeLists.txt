@@ -23,3 +23,11 @@ if(SYSTEM_PYTHON3 AND EXISTS ${SDOFID_SHARED_DIR}/score.py)
            COMMAND ${SYSTEM_PYTHON3} ${SDOFID_SHARED_DIR}/score.py $<TARGET_FILE:sdof-id> ${SDOFID_SHARED_DIR}/cases)
   set_tests_properties(shared_cases_score PROPERTIES TIMEOUT 900)
 endif()
+
+# Golden outputs: the CLI's JSON, text report, SVG plots, summary and HTML report on every sample
+# record, shared case, real record and field case, byte for byte (tests/golden/golden.py).
+if(SYSTEM_PYTHON3)
+  add_test(NAME golden_outputs
+           COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.py $<TARGET_FILE:sdof-id> check)
+  set_tests_properties(golden_outputs PROPERTIES TIMEOUT 900)
+endif()
