@@ -29,11 +29,11 @@
 #include <vector>
 
 #include "bench_util.hpp"
-#include "sdofid/crlb.hpp"
-#include "sdofid/fit.hpp"
-#include "sdofid/identify.hpp"
-#include "sdofid/oscillator.hpp"
-#include "sdofid/simulate.hpp"
+#include "sdofid/model/crlb.hpp"
+#include "sdofid/fit/decay_fit.hpp"
+#include "sdofid/pipeline/identify.hpp"
+#include "sdofid/model/oscillator.hpp"
+#include "sdofid/model/simulate.hpp"
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "sdofid/csv.hpp"
+#include "sdofid/io/csv.hpp"
 
 namespace {
 

@@ -37,9 +37,9 @@
 #include <vector>
 
 #include "bench_util.hpp"
-#include "sdofid/csv.hpp"
-#include "sdofid/identify.hpp"
-#include "sdofid/simulate.hpp"
+#include "sdofid/io/csv.hpp"
+#include "sdofid/pipeline/identify.hpp"
+#include "sdofid/model/simulate.hpp"
 
 extern char** environ;
 

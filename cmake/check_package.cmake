@@ -21,7 +21,7 @@ endif()
 # Files.
 set(lib ${PREFIX}/${LIBDIR})
 set(inc ${PREFIX}/${INCLUDEDIR})
-foreach(f ${inc}/sdofid.h ${inc}/sdofid/api.hpp ${inc}/sdofid/identify.hpp
+foreach(f ${inc}/sdofid.h ${inc}/sdofid/pipeline/api.hpp ${inc}/sdofid/pipeline/identify.hpp
           ${inc}/sdofid/sdofid.hpp ${lib}/libsdofid.a ${lib}/libsdofid.so
           ${lib}/libsdofid.so.${SOVERSION} ${lib}/libsdofid.so.${VERSION}
           ${lib}/cmake/sdofid/sdofidConfig.cmake ${lib}/cmake/sdofid/sdofidConfigVersion.cmake

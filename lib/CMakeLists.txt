@@ -1,5 +1,68 @@
-file(GLOB SDOFID_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-file(GLOB SDOFID_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/sdofid/*.hpp)
+# The library's sources, by stage (docs/ARCHITECTURE.md): core types, io (loaders), dsp,
+# model, estimators, fit, pipeline (classification, routes, batch), output (JSON, text, SVG),
+# capi. Listed, not globbed: a new file is a decision the build file records.
+set(SDOFID_SOURCES
+  src/capi/c_api.cpp
+  src/core/error.cpp
+  src/dsp/fft.cpp
+  src/dsp/median.cpp
+  src/dsp/peaks.cpp
+  src/dsp/spectrum.cpp
+  src/estimators/half_power.cpp
+  src/estimators/log_decrement.cpp
+  src/fit/ceres_support.cpp
+  src/fit/decay_fit.cpp
+  src/fit/frf_fit.cpp
+  src/fit/sweep.cpp
+  src/io/csv.cpp
+  src/io/frf.cpp
+  src/io/uff.cpp
+  src/model/crlb.cpp
+  src/model/oscillator.cpp
+  src/model/simulate.cpp
+  src/output/plot.cpp
+  src/output/report.cpp
+  src/pipeline/api.cpp
+  src/pipeline/batch.cpp
+  src/pipeline/identify_decay.cpp
+  src/pipeline/identify_file.cpp
+  src/pipeline/identify_frf.cpp
+  src/pipeline/identify_sweep.cpp)
+list(TRANSFORM SDOFID_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+set(SDOFID_PRIVATE_HEADERS
+  src/dsp/fft.hpp
+  src/dsp/median.hpp
+  src/fit/ceres_support.hpp
+  src/fit/fit_quality.hpp
+  src/io/file_kind.hpp
+  src/output/format.hpp)
+list(TRANSFORM SDOFID_PRIVATE_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+# The public C++ headers (installed under include/sdofid/<stage>/); sdofid/sdofid.hpp forwards
+# every one of them.
+set(SDOFID_PUBLIC_HEADERS
+  sdofid/sdofid.hpp
+  sdofid/core/error.hpp
+  sdofid/core/record.hpp
+  sdofid/dsp/peaks.hpp
+  sdofid/dsp/spectrum.hpp
+  sdofid/estimators/half_power.hpp
+  sdofid/estimators/log_decrement.hpp
+  sdofid/fit/decay_fit.hpp
+  sdofid/fit/frf_fit.hpp
+  sdofid/fit/sweep.hpp
+  sdofid/io/csv.hpp
+  sdofid/io/frf.hpp
+  sdofid/io/uff.hpp
+  sdofid/model/crlb.hpp
+  sdofid/model/oscillator.hpp
+  sdofid/model/simulate.hpp
+  sdofid/output/plot.hpp
+  sdofid/output/report.hpp
+  sdofid/pipeline/api.hpp
+  sdofid/pipeline/batch.hpp
+  sdofid/pipeline/identify.hpp)
+set(SDOFID_HEADERS ${SDOFID_PUBLIC_HEADERS})
+list(TRANSFORM SDOFID_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/include/)
 set(SDOFID_C_HEADER ${CMAKE_CURRENT_SOURCE_DIR}/include/sdofid.h)
 
 include(GNUInstallDirs)
@@ -29,7 +92,8 @@ string(APPEND _content "#pragma GCC visibility pop\n")
 file(CONFIGURE OUTPUT ${SDOFID_VISIBILITY_HEADER} CONTENT "${_content}")
 
 # One set of objects (position independent) for the static and the shared library.
-add_library(sdofid_objects OBJECT ${SDOFID_SOURCES} ${SDOFID_HEADERS} ${SDOFID_C_HEADER})
+add_library(sdofid_objects OBJECT ${SDOFID_SOURCES} ${SDOFID_PRIVATE_HEADERS} ${SDOFID_HEADERS}
+            ${SDOFID_C_HEADER})
 target_include_directories(sdofid_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -80,7 +144,10 @@ install(TARGETS sdofid_shared sdofid EXPORT sdofidTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES ${SDOFID_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sdofid)
+foreach(h ${SDOFID_PUBLIC_HEADERS})
+  get_filename_component(_dir ${h} DIRECTORY)
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/include/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${_dir})
+endforeach()
 install(FILES ${SDOFID_C_HEADER} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 set(SDOFID_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/sdofid)

@@ -15,11 +15,11 @@
 #include <utility>
 #include <vector>
 
-#include "sdofid/api.hpp"
-#include "sdofid/error.hpp"
-#include "sdofid/identify.hpp"
-#include "sdofid/oscillator.hpp"
-#include "sdofid/report.hpp"
+#include "sdofid/pipeline/api.hpp"
+#include "sdofid/core/error.hpp"
+#include "sdofid/pipeline/identify.hpp"
+#include "sdofid/model/oscillator.hpp"
+#include "sdofid/output/report.hpp"
 #include "sdofid/sdofid.hpp"
 
 namespace py = pybind11;

@@ -17,10 +17,10 @@
 #include <system_error>
 #include <vector>
 
-#include "sdofid/crlb.hpp"
-#include "sdofid/oscillator.hpp"
-#include "sdofid/record.hpp"
-#include "sdofid/simulate.hpp"
+#include "sdofid/model/crlb.hpp"
+#include "sdofid/model/oscillator.hpp"
+#include "sdofid/core/record.hpp"
+#include "sdofid/model/simulate.hpp"
 
 namespace {
 

@@ -6,7 +6,8 @@ set(SDOFID_TEST_DEFINES
   SDOFID_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/sample_records"
   SDOFID_CLI="$<TARGET_FILE:sdof-id>")
 
-file(GLOB SDOFID_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# One executable per *_test.cpp; the folders mirror lib/src (io/, dsp/, ..., cli/ for the CLI).
+file(GLOB_RECURSE SDOFID_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(test_source ${SDOFID_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})

@@ -12,8 +12,8 @@
 
 #include "heap.hpp"
 #include "progress.hpp"
-#include "sdofid/batch.hpp"
-#include "sdofid/plot.hpp"
+#include "sdofid/pipeline/batch.hpp"
+#include "sdofid/output/plot.hpp"
 #include "sdofid/sdofid.hpp"
 
 namespace {

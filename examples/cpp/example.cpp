@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <numbers>
-#include <sdofid/api.hpp>     // identify_decay_data, identify_frf_data, identify_sweep_data
-#include <sdofid/report.hpp>  // to_json
+#include <sdofid/pipeline/api.hpp>     // identify_decay_data, identify_frf_data, identify_sweep_data
+#include <sdofid/output/report.hpp>  // to_json
 #include <vector>
 
 int main(int argc, char** argv) {

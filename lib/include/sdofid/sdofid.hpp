@@ -4,18 +4,26 @@
 
 #include <string_view>
 
-#include "sdofid/csv.hpp"
-#include "sdofid/error.hpp"
-#include "sdofid/fit.hpp"
-#include "sdofid/frf.hpp"
-#include "sdofid/identify.hpp"
-#include "sdofid/log_decrement.hpp"
-#include "sdofid/oscillator.hpp"
-#include "sdofid/peaks.hpp"
-#include "sdofid/record.hpp"
-#include "sdofid/report.hpp"
-#include "sdofid/spectrum.hpp"
-#include "sdofid/uff.hpp"
+#include "sdofid/core/error.hpp"
+#include "sdofid/core/record.hpp"
+#include "sdofid/dsp/peaks.hpp"
+#include "sdofid/dsp/spectrum.hpp"
+#include "sdofid/estimators/half_power.hpp"
+#include "sdofid/estimators/log_decrement.hpp"
+#include "sdofid/fit/decay_fit.hpp"
+#include "sdofid/fit/frf_fit.hpp"
+#include "sdofid/fit/sweep.hpp"
+#include "sdofid/io/csv.hpp"
+#include "sdofid/io/frf.hpp"
+#include "sdofid/io/uff.hpp"
+#include "sdofid/model/crlb.hpp"
+#include "sdofid/model/oscillator.hpp"
+#include "sdofid/model/simulate.hpp"
+#include "sdofid/output/plot.hpp"
+#include "sdofid/output/report.hpp"
+#include "sdofid/pipeline/api.hpp"
+#include "sdofid/pipeline/batch.hpp"
+#include "sdofid/pipeline/identify.hpp"
 
 namespace sdofid {
 inline constexpr std::string_view kVersion = "0.1.0";

@@ -1,0 +1,159 @@
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sdofid/core/error.hpp"
+#include "sdofid/model/oscillator.hpp"
+#include "sdofid/core/record.hpp"
+
+namespace sdofid {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// A frequency band [low_hz, high_hz].
+struct Band {
+  double low_hz = 0.0;
+  double high_hz = 0.0;
+};
+
+/// A named array of numbers an estimator reports (per-cycle decrements, the
+/// zeta-against-amplitude table, ...). All series of one table have equal length.
+struct Series {
+  std::string name;
+  std::vector<double> values;
+};
+
+/// One estimator's answer, with its own numbers.
+struct Estimate {
+  std::string method;  ///< e.g. "time_fit", "log_decrement", "half_power", "frf_fit"
+  double natural_frequency_hz = kNaN;
+  /// Standard error; NaN when the method gives none, +inf when the record bounds it on one side
+  /// only (time_fit without oscillation: see its numbers zeta_95_low / zeta_95_high).
+  double natural_frequency_hz_std = kNaN;
+  double damping_ratio = kNaN;
+  double damping_ratio_std = kNaN;  ///< as natural_frequency_hz_std
+  double damped_frequency_hz = kNaN;
+  bool valid = true;   ///< false: the estimator ran but its answer is not to be used
+  std::string note;    ///< why it is invalid, or a caveat
+  std::vector<std::pair<std::string, double>> numbers;  ///< estimator-specific scalars
+  std::vector<Series> series;                           ///< estimator-specific arrays
+};
+
+/// Quality of the recommended nonlinear fit.
+struct FitQuality {
+  bool converged = false;
+  std::string termination;       ///< the solver's reason for stopping
+  int iterations = 0;
+  std::size_t residuals = 0;     ///< number of residuals (samples or 2 x lines)
+  std::size_t parameters = 0;
+  double r_squared = kNaN;       ///< 1 - SS_res / SS_tot
+  double nrmse = kNaN;           ///< rms(residual) / rms(data - mean)
+  double residual_rms = kNaN;    ///< noise estimate
+};
+
+/// Data and fitted curves kept for plots and reports.
+struct Curves {
+  std::vector<double> x;         ///< time_s or frequency_hz of the analysed window
+  std::vector<double> data;      ///< the record (real part for FRFs)
+  std::vector<double> data_imag; ///< FRFs: imaginary part (or empty)
+  std::vector<double> fit;       ///< the recommended model at x
+  std::vector<double> fit_imag;
+};
+
+/// Everything identified from one record; the same numbers the CLI prints and writes as JSON.
+struct Identification {
+  std::string kind;    ///< "free_decay", "frf" or "sweep"
+  std::string source;  ///< file name, when from a file
+  std::string channel; ///< the analysed column(s)
+  Estimate recommended;          ///< the recommended estimate (a copy of one of `estimates`)
+  std::vector<Estimate> estimates;  ///< every estimator that ran, in order
+  FitQuality fit;
+  double window_start_s = kNaN;  ///< free decay / sweep: the part of the record analysed
+  double window_end_s = kNaN;
+  std::optional<Band> band;      ///< the frequency band used (given or chosen)
+  double sample_rate_hz = kNaN;
+  std::size_t samples = 0;       ///< samples (or FRF lines) in the record
+  std::size_t samples_used = 0;  ///< samples (or lines) in the analysed window
+  std::string model;             ///< FRF shape fitted ("receptance", ...), empty for decays
+  std::optional<double> mass_kg;
+  std::optional<PhysicalParameters> physical;  ///< with a known mass (THEORY.md section 1)
+  std::vector<std::string> warnings;
+  Curves curves;
+  std::string report;            ///< a short human-readable summary
+};
+
+/// Options shared by every identification. Defaults suit a typical lab record.
+struct IdentifyOptions {
+  /// Restrict the analysis to one mode: band-pass (decays) or line range (FRFs).
+  std::optional<Band> band;
+  /// Known mass: then k and c are reported too.
+  std::optional<double> mass_kg;
+  /// FRF shape for FRF tables and sweeps (THEORY.md section 4).
+  FrfModel model = FrfModel::kReceptance;
+  /// Free decays: model a linear drift besides the offset (auto when unset).
+  std::optional<bool> remove_drift;
+  /// Iteration limit of every nonlinear fit.
+  int max_iterations = 100;
+  /// Keep Curves in the result (for plots).
+  bool keep_curves = false;
+};
+
+/// Free decay of `record.channels[channel]` (THEORY.md sections 2-3). Without oscillation the
+/// time_fit estimate also carries the 95 % profile-likelihood interval of zeta (numbers
+/// zeta_95_low, zeta_95_high: the zeta whose best f_n raises the RSS by at most 3.84 sigma^2) and
+/// the slow decay rate decay_rate_per_s = w_n (zeta - sqrt(zeta^2 - 1)), or zeta w_n below
+/// zeta = 1; its std is widened to cover a far wider interval, and infinite for an open one or
+/// when the slow exponential falls by less than 10 % over the window (it is then the offset's).
+[[nodiscard]] Expected<Identification> identify_free_decay(const TimeRecord& record,
+                                                           std::size_t channel,
+                                                           const IdentifyOptions& options = {});
+
+/// FRF table (THEORY.md sections 4-5). Without options.band the band is the dominant peak of |H|
+/// +- 4 half-power bandwidths (at least +- 15 lines); where that band is refused, or the fitted
+/// f_n lies outside it, it is chosen around the peak of |H|'s 5-line average, then (up to 2048
+/// lines) it is the whole table, with a warning.
+///
+/// Refused (kNotIdentifiable) as "no resonance" when the fit explains the band's variation about
+/// its mean no better than F = 20 allows, or when the fit is unresolved (half-power band under
+/// one line) and its highest line rises less than sqrt(2 ln(lines / 0.01)) noise std above the
+/// median |H|: what the largest of that many noise lines exceeds once in 100.
+[[nodiscard]] Expected<Identification> identify_frf(const FrfRecord& frf,
+                                                    const IdentifyOptions& options = {});
+
+/// Swept-sine input/output record. frequency_domain: estimate the FRF (H1/H2) and fit it;
+/// otherwise fit the oscillator driven by the measured input in the time domain.
+[[nodiscard]] Expected<Identification> identify_sweep(const TimeRecord& record, std::size_t input,
+                                                      std::size_t output, bool frequency_domain,
+                                                      const IdentifyOptions& options = {});
+
+}  // namespace sdofid
+
+namespace sdofid {
+
+/// What to read from a file and how to identify it (the options of `sdof-id FILE`).
+struct FileOptions {
+  std::string column;      ///< response column (name or 1-based index); decay or FRF column
+  std::string input;       ///< sweep input column (default: the first after time)
+  std::string output;      ///< sweep output column (default: the next one)
+  std::optional<double> sample_rate_hz;  ///< for time records without a time column
+  bool frf = false;        ///< identify in the frequency domain (FRF tables, sweeps -> FRF)
+  std::optional<std::size_t> block;      ///< UFF: 1-based dataset-58 block
+  IdentifyOptions identify;
+};
+
+/// Reads a record (CSV time record, CSV FRF table, or UFF dataset 58) and identifies it:
+/// - UFF (by extension .uff/.unv or content): the chosen block, an FRF or a time response;
+/// - an FRF table (first column a frequency): identify_frf;
+/// - a time record: with `column` given, or a single channel, a free decay; with two channels
+///   (or input/output given), a sweep (FRF route with `frf`, otherwise the time-domain fit);
+///   with more channels and nothing chosen, an error listing the columns.
+[[nodiscard]] Expected<Identification> identify_file(const std::filesystem::path& path,
+                                                     const FileOptions& options);
+
+}  // namespace sdofid

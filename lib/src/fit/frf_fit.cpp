@@ -1,0 +1,533 @@
+// Nonlinear least-squares fit of an SDOF FRF with Ceres (THEORY.md sections 4-5).
+#include "sdofid/fit/frf_fit.hpp"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numeric>
+
+#include "fit/ceres_support.hpp"
+#include "dsp/median.hpp"
+
+namespace sdofid {
+namespace {
+
+using Complex = std::complex<double>;
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMaxDamping = 3.0;
+constexpr double kMinDamping = 1e-8;
+
+// shape(Omega; zeta) = N / D and its derivatives, D = 1 - Omega^2 + i 2 zeta Omega (section 4).
+struct ShapeEval {
+  Complex h, dh_dw, dh_dz;
+};
+
+ShapeEval shape_with_derivatives(FrfModel model, double w, double z) {
+  const Complex i(0.0, 1.0);
+  const Complex d(1.0 - w * w, 2.0 * z * w);
+  const Complex dd_dw(-2.0 * w, 2.0 * z);
+  const Complex dd_dz(0.0, 2.0 * w);
+  Complex n = 1.0, dn_dw = 0.0, dn_dz = 0.0;
+  switch (model) {
+    case FrfModel::kReceptance:
+    case FrfModel::kAccelerometer:
+      break;
+    case FrfModel::kMobility:
+      n = i * w;
+      dn_dw = i;
+      break;
+    case FrfModel::kAccelerance:
+      n = -w * w;
+      dn_dw = -2.0 * w;
+      break;
+    case FrfModel::kBaseRelative:
+    case FrfModel::kEccentricMass:
+    case FrfModel::kSeismometer:
+      n = w * w;
+      dn_dw = 2.0 * w;
+      break;
+    case FrfModel::kTransmissibility:
+      n = Complex(1.0, 2.0 * z * w);
+      dn_dw = Complex(0.0, 2.0 * z);
+      dn_dz = Complex(0.0, 2.0 * w);
+      break;
+    case FrfModel::kTransmittedForce:
+      n = Complex(w * w, 2.0 * z * w * w * w);
+      dn_dw = Complex(2.0 * w, 6.0 * z * w * w);
+      dn_dz = Complex(0.0, 2.0 * w * w * w);
+      break;
+  }
+  ShapeEval e;
+  e.h = n / d;
+  e.dh_dw = (dn_dw - e.h * dd_dw) / d;
+  e.dh_dz = (dn_dz - e.h * dd_dz) / d;
+  return e;
+}
+
+// The data as the solver sees them: scaled to max |y| = 1, weights 1 / sigma normalised.
+struct Data {
+  std::vector<double> f;       // Hz
+  std::vector<Complex> y;      // scaled (and conjugated) data; |H| in real part for magnitude
+  std::vector<double> weight;  // 1 / sigma_j, median 1
+  std::vector<double> x;       // f / f_ref
+  std::vector<double> xu, xl;  // x^p, x^(p-2): the residual terms' basis
+  double scale = 1.0;          // data = scale * y
+  FrfModel model = FrfModel::kReceptance;
+  int p = 0;
+  bool magnitude = false;
+  bool real_gain = false;  // complex data, G real
+  bool upper = false, lower = false;
+};
+
+int linear_terms(const Data& d) {
+  return d.magnitude ? 1 : 1 + (d.upper ? 1 : 0) + (d.lower ? 1 : 0);
+}
+
+class FrfCost final : public ceres::CostFunction {
+ public:
+  explicit FrfCost(const Data& data) : d_(data) {
+    set_num_residuals(static_cast<int>(d_.f.size()) * (d_.magnitude ? 1 : 2));
+    auto* sizes = mutable_parameter_block_sizes();
+    sizes->push_back(2);
+    sizes->push_back(d_.magnitude || d_.real_gain ? 1 : 2);
+    if (!d_.magnitude && d_.upper) sizes->push_back(2);
+    if (!d_.magnitude && d_.lower) sizes->push_back(2);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double fn = std::exp(parameters[0][0]);
+    const double z = std::exp(parameters[0][1]);
+    const std::size_t n = d_.f.size();
+    if (d_.magnitude) {
+      const double g = parameters[1][0];
+      for (std::size_t j = 0; j < n; ++j) {
+        const double w = d_.f[j] / fn;
+        const ShapeEval s = shape_with_derivatives(d_.model, w, z);
+        const double a = std::abs(s.h);
+        const double wt = d_.weight[j];
+        residuals[j] = wt * (g * a - d_.y[j].real());
+        if (jacobians != nullptr) {
+          const double inv = a > 0.0 ? 1.0 / a : 0.0;
+          const double da_dw = (std::conj(s.h) * s.dh_dw).real() * inv;
+          const double da_dz = (std::conj(s.h) * s.dh_dz).real() * inv;
+          if (jacobians[0] != nullptr) {
+            jacobians[0][2 * j + 0] = wt * g * da_dw * (-w);
+            jacobians[0][2 * j + 1] = wt * g * da_dz * z;
+          }
+          if (jacobians[1] != nullptr) jacobians[1][j] = wt * a;
+        }
+      }
+      return true;
+    }
+    const Complex g(parameters[1][0], d_.real_gain ? 0.0 : parameters[1][1]);
+    const int gain_width = d_.real_gain ? 1 : 2;
+    int block = 2;
+    Complex u = 0.0, l = 0.0;
+    int ub = -1, lb = -1;
+    if (d_.upper) {
+      ub = block++;
+      u = Complex(parameters[ub][0], parameters[ub][1]);
+    }
+    if (d_.lower) {
+      lb = block++;
+      l = Complex(parameters[lb][0], parameters[lb][1]);
+    }
+    const Complex i(0.0, 1.0);
+    for (std::size_t j = 0; j < n; ++j) {
+      const double w = d_.f[j] / fn;
+      const ShapeEval s = shape_with_derivatives(d_.model, w, z);
+      const double xu = d_.xu[j];
+      const double xl = d_.lower ? d_.xl[j] : 0.0;
+      const Complex m = g * s.h + u * xu + l * xl;
+      const double wt = d_.weight[j];
+      const Complex r = wt * (m - d_.y[j]);
+      residuals[2 * j] = r.real();
+      residuals[2 * j + 1] = r.imag();
+      if (jacobians == nullptr) continue;
+      auto put = [&](int b, int width, int col, Complex v) {
+        if (jacobians[b] == nullptr) return;
+        jacobians[b][(2 * j) * static_cast<std::size_t>(width) + col] = wt * v.real();
+        jacobians[b][(2 * j + 1) * static_cast<std::size_t>(width) + col] = wt * v.imag();
+      };
+      put(0, 2, 0, g * s.dh_dw * (-w));
+      put(0, 2, 1, g * s.dh_dz * z);
+      put(1, gain_width, 0, s.h);
+      if (!d_.real_gain) put(1, 2, 1, i * s.h);
+      if (ub >= 0) {
+        put(ub, 2, 0, xu);
+        put(ub, 2, 1, i * xu);
+      }
+      if (lb >= 0) {
+        put(lb, 2, 0, xl);
+        put(lb, 2, 1, i * xl);
+      }
+    }
+    return true;
+  }
+
+ private:
+  const Data& d_;
+};
+
+// Variable projection: the linear coefficients (gain, U, L) for fixed (f_n, zeta) and the
+// weighted residual sum of squares.
+struct Linear {
+  Complex coef[3];  // gain, then U and L when fitted
+  int count = 0;
+  double rss = std::numeric_limits<double>::infinity();
+};
+
+Linear solve_linear(const Data& d, double fn, double z) {
+  Linear out;
+  const std::size_t n = d.f.size();
+  if (d.magnitude) {
+    double saa = 0.0, say = 0.0, syy = 0.0;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double a = std::abs(frf_shape(d.model, d.f[j] / fn, z));
+      const double w2 = d.weight[j] * d.weight[j];
+      saa += w2 * a * a;
+      say += w2 * a * d.y[j].real();
+      syy += w2 * d.y[j].real() * d.y[j].real();
+    }
+    if (!(saa > 0.0)) return out;
+    const double g = say / saa;
+    out.coef[0] = Complex(g, 0.0);
+    out.count = 1;
+    out.rss = std::max(0.0, syy - g * say);
+    return out;
+  }
+  if (!d.upper && !d.lower) {
+    // The gain alone: G = sum w^2 conj(h) y / sum w^2 |h|^2 (its real part when G is real).
+    double shh = 0.0, syy = 0.0;
+    Complex shy = 0.0;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double w2 = d.weight[j] * d.weight[j];
+      const Complex h = frf_shape(d.model, d.f[j] / fn, z);
+      shh += w2 * std::norm(h);
+      shy += w2 * std::conj(h) * d.y[j];
+      syy += w2 * std::norm(d.y[j]);
+    }
+    if (!(shh > 0.0)) return out;
+    const Complex g = d.real_gain ? Complex(shy.real() / shh, 0.0) : shy / shh;
+    out.coef[0] = g;
+    out.count = 1;
+    // sum w^2 |y - g h|^2 expanded.
+    out.rss = std::max(0.0, syy - 2.0 * (std::conj(g) * shy).real() + std::norm(g) * shh);
+    return out;
+  }
+  // Normal equations of the weighted basis with real and imaginary parts stacked: the gain
+  // (1 real column when it is real, 2 otherwise) and 2 per residual term; unused rows are
+  // padded with the identity so that the solve keeps a fixed size.
+  const int k = (d.real_gain ? 1 : 2) + (d.upper ? 2 : 0) + (d.lower ? 2 : 0);
+  Eigen::Matrix<double, 6, 6> gram = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
+  Complex basis[6];
+  const Complex i(0.0, 1.0);
+  double syy = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double w2 = d.weight[j] * d.weight[j];
+    const Complex h = frf_shape(d.model, d.f[j] / fn, z);
+    int c = 0;
+    basis[c++] = h;
+    if (!d.real_gain) basis[c++] = i * h;
+    if (d.upper) {
+      basis[c++] = d.xu[j];
+      basis[c++] = i * d.xu[j];
+    }
+    if (d.lower) {
+      basis[c++] = d.xl[j];
+      basis[c++] = i * d.xl[j];
+    }
+    for (int a = 0; a < k; ++a) {
+      rhs(a) += w2 * (std::conj(basis[a]) * d.y[j]).real();
+      for (int b = a; b < k; ++b) gram(a, b) += w2 * (std::conj(basis[a]) * basis[b]).real();
+    }
+    syy += w2 * std::norm(d.y[j]);
+  }
+  for (int a = 0; a < 6; ++a) {
+    if (a >= k) gram(a, a) = 1.0;
+    for (int b = 0; b < a; ++b) gram(a, b) = gram(b, a);
+  }
+  const Eigen::Matrix<double, 6, 1> x = gram.ldlt().solve(rhs);
+  if (!x.allFinite()) return out;
+  int c = 0;
+  out.coef[out.count++] = d.real_gain ? Complex(x(c++), 0.0) : Complex(x(0), x(1));
+  if (!d.real_gain) c = 2;
+  if (d.upper) {
+    out.coef[out.count++] = Complex(x(c), x(c + 1));
+    c += 2;
+  }
+  if (d.lower) out.coef[out.count++] = Complex(x(c), x(c + 1));
+  // At the least-squares solution, rss = y'y - x' rhs.
+  out.rss = std::max(0.0, syy - x.head(k).dot(rhs.head(k)));
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> coherence_noise_std(std::span<const Complex> response,
+                                        std::span<const double> coherence) {
+  std::vector<double> out(response.size(), 1.0);
+  if (coherence.size() != response.size()) return out;
+  double largest = 0.0;
+  for (const Complex& h : response) largest = std::max(largest, std::abs(h));
+  const double floor = 0.02 * largest;
+  for (std::size_t j = 0; j < response.size(); ++j) {
+    const double g2 = std::clamp(coherence[j], 0.05, 0.98);
+    out[j] = std::max(std::abs(response[j]), floor) * std::sqrt((1.0 - g2) / g2);
+    if (!(out[j] > 0.0)) out[j] = 1.0;
+  }
+  return out;
+}
+
+Expected<FrfFitResult> fit_frf(std::span<const double> frequency_hz,
+                               std::span<const Complex> response, std::span<const double> noise_std,
+                               const FrfFitOptions& options) {
+  const std::size_t n = frequency_hz.size();
+  if (response.size() != n || (!noise_std.empty() && noise_std.size() != n))
+    return make_error(ErrorCode::kInvalidArgument,
+                      "fit_frf: frequency, response and noise_std differ in length");
+  if (!(options.initial_natural_frequency_hz > 0.0) || !(options.initial_damping_ratio > 0.0) ||
+      !std::isfinite(options.initial_natural_frequency_hz) ||
+      !std::isfinite(options.initial_damping_ratio))
+    return make_error(ErrorCode::kInvalidArgument,
+                      "fit_frf: the start values of f_n and zeta must be positive");
+
+  Data d;
+  d.model = options.model;
+  d.p = numerator_power(options.model);
+  d.magnitude = options.magnitude_only;
+  d.real_gain = options.real_gain && !d.magnitude;
+  d.upper = options.upper_residual && !d.magnitude;
+  d.lower = options.lower_residual && !d.magnitude;
+  const double f_ref = options.initial_natural_frequency_hz;
+  double largest = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (!std::isfinite(frequency_hz[j]) || !std::isfinite(response[j].real()) ||
+        !std::isfinite(response[j].imag()))
+      return make_error(ErrorCode::kInvalidArgument, "fit_frf: a value is not finite");
+    // The residual terms need f > 0 (x^(p-2)); so does nothing else, but DC lines carry no
+    // information about the resonance, so they are left out throughout.
+    if (!(frequency_hz[j] > 0.0)) continue;
+    double wt = 1.0;
+    if (!noise_std.empty()) {
+      if (!(noise_std[j] > 0.0) || !std::isfinite(noise_std[j])) continue;
+      wt = 1.0 / noise_std[j];
+    }
+    d.f.push_back(frequency_hz[j]);
+    Complex y = response[j];
+    if (d.magnitude) y = Complex(std::abs(y.real()), 0.0);
+    if (options.conjugate) y = std::conj(y);
+    d.y.push_back(y);
+    d.weight.push_back(wt);
+    const double x = frequency_hz[j] / f_ref;
+    d.x.push_back(x);
+    d.xu.push_back(std::pow(x, d.p));
+    d.xl.push_back(std::pow(x, d.p - 2));
+    largest = std::max(largest, std::abs(y));
+  }
+  const std::size_t lines = d.f.size();
+  const int linear = linear_terms(d);
+  const std::size_t params =
+      2 + static_cast<std::size_t>(d.magnitude ? 1 : 2 * linear - (d.real_gain ? 1 : 0));
+  const std::size_t residual_count = lines * (d.magnitude ? 1 : 2);
+  if (residual_count < params + 1)
+    return make_error(ErrorCode::kInvalidArgument, "fit_frf: " + std::to_string(lines) +
+                                                       " lines are too few for " +
+                                                       std::to_string(params) + " parameters");
+  if (!(largest > 0.0))
+    return make_error(ErrorCode::kInvalidArgument, "fit_frf: the FRF is zero on every line");
+  d.scale = largest;
+  for (Complex& y : d.y) y /= largest;
+  const double wmed = detail::median(d.weight);
+  for (double& w : d.weight) w /= wmed;
+
+  const double f_min = d.f.front(), f_max = d.f.back();
+  double fn0 =
+      std::clamp(options.initial_natural_frequency_hz, 0.5 * f_min * 1.0001, 2.0 * f_max / 1.0001);
+  double z0 = std::clamp(options.initial_damping_ratio, kMinDamping * 1.0001, kMaxDamping / 1.0001);
+
+  if (options.initial_search) {
+    // Median line spacing near the start sets the smallest meaningful step in f_n.
+    std::vector<double> spacing;
+    for (std::size_t j = 1; j < lines; ++j) spacing.push_back(d.f[j] - d.f[j - 1]);
+    const double df = detail::median(spacing);
+    double half_f = std::max(3.0 * 2.0 * z0 * fn0, 3.0 * df);
+    double lz_lo = std::log(z0 / 30.0), lz_hi = std::log(z0 * 10.0);
+    double best_rss = solve_linear(d, fn0, z0).rss;
+    for (int round = 0; round < 3; ++round) {
+      // A coarse grid over the whole range, then two finer ones around the best point.
+      const int kNf = round == 0 ? 25 : 13, kNz = round == 0 ? 21 : 13;
+      const double cf = fn0;
+      const double step_f = 2.0 * half_f / (kNf - 1), step_z = (lz_hi - lz_lo) / (kNz - 1);
+      for (int a = 0; a < kNf; ++a) {
+        const double fn = cf - half_f + step_f * a;
+        if (!(fn > 0.5 * f_min) || !(fn < 2.0 * f_max)) continue;
+        for (int b = 0; b < kNz; ++b) {
+          const double z = std::exp(lz_lo + step_z * b);
+          if (z < kMinDamping || z > kMaxDamping) continue;
+          const double rss = solve_linear(d, fn, z).rss;
+          if (rss < best_rss) {
+            best_rss = rss;
+            fn0 = fn;
+            z0 = z;
+          }
+        }
+      }
+      half_f = 3.0 * step_f;
+      lz_lo = std::log(z0) - 3.0 * step_z;
+      lz_hi = std::log(z0) + 3.0 * step_z;
+    }
+  }
+
+  // Parameter blocks: [ln f_n, ln zeta], gain, U, L (each started linearly).
+  const Linear start = solve_linear(d, fn0, z0);
+  std::vector<double> theta = {std::log(fn0), std::log(z0)};
+  std::vector<double> gain(d.magnitude || d.real_gain ? 1 : 2, 0.0);
+  std::vector<double> upper(2, 0.0), lower(2, 0.0);
+  if (start.count > 0) {
+    gain[0] = start.coef[0].real();
+    if (gain.size() == 2) gain[1] = start.coef[0].imag();
+    std::size_t c = 1;
+    if (d.upper && c < static_cast<std::size_t>(start.count)) {
+      upper = {start.coef[c].real(), start.coef[c].imag()};
+      ++c;
+    }
+    if (d.lower && c < static_cast<std::size_t>(start.count))
+      lower = {start.coef[c].real(), start.coef[c].imag()};
+  } else {
+    gain[0] = 1.0;
+  }
+
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  std::vector<double*> blocks = {theta.data(), gain.data()};
+  if (d.upper) blocks.push_back(upper.data());
+  if (d.lower) blocks.push_back(lower.data());
+  problem.AddResidualBlock(new FrfCost(d), nullptr, blocks);
+  problem.SetParameterLowerBound(theta.data(), 0, std::log(0.5 * f_min));
+  problem.SetParameterUpperBound(theta.data(), 0, std::log(2.0 * f_max));
+  problem.SetParameterLowerBound(theta.data(), 1, std::log(kMinDamping));
+  problem.SetParameterUpperBound(theta.data(), 1, std::log(kMaxDamping));
+
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = std::max(1, options.max_iterations);
+  so.function_tolerance = 1e-15;
+  so.parameter_tolerance = 1e-14;
+  so.gradient_tolerance = 1e-20;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+
+  FrfFitResult r;
+  r.model = d.model;
+  r.magnitude_only = d.magnitude;
+  r.conjugate = options.conjugate;
+  r.reference_frequency_hz = f_ref;
+  r.natural_frequency_hz = std::exp(theta[0]);
+  r.damping_ratio = std::exp(theta[1]);
+  r.real_gain = d.real_gain;
+  r.gain = d.magnitude   ? Complex(std::abs(gain[0]) * d.scale, 0.0)
+           : d.real_gain ? Complex(gain[0] * d.scale, 0.0)
+                         : Complex(gain[0], gain[1]) * d.scale;
+  if (d.upper) r.upper_residual = Complex(upper[0], upper[1]) * d.scale;
+  if (d.lower) r.lower_residual = Complex(lower[0], lower[1]) * d.scale;
+  r.converged = summary.termination_type == ceres::CONVERGENCE;
+  r.termination = summary.message;
+  r.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+  r.residuals = residual_count;
+  r.parameters = params;
+  r.weighted_cost = summary.final_cost;
+
+  // Standard errors: Ceres covariance (J^T J)^-1 times the residual variance 2 cost / (m - p).
+  const double s2 = 2.0 * summary.final_cost / static_cast<double>(residual_count - params);
+  {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;
+    co.min_reciprocal_condition_number = 1e-14;
+    ceres::Covariance covariance(co);
+    std::vector<std::pair<const double*, const double*>> pairs = {{theta.data(), theta.data()},
+                                                                  {gain.data(), gain.data()}};
+    if (detail::compute_covariance(covariance, pairs, problem, summary)) {
+      double ct[4], cg[4] = {0, 0, 0, 0};
+      covariance.GetCovarianceBlock(theta.data(), theta.data(), ct);
+      covariance.GetCovarianceBlock(gain.data(), gain.data(), cg);
+      if (std::isfinite(ct[0]) && std::isfinite(ct[3]) && ct[0] >= 0.0 && ct[3] >= 0.0) {
+        r.covariance_ok = true;
+        r.natural_frequency_hz_std = r.natural_frequency_hz * std::sqrt(ct[0] * s2);
+        r.damping_ratio_std = r.damping_ratio * std::sqrt(ct[3] * s2);
+        r.correlation_fn_zeta =
+            ct[0] > 0.0 && ct[3] > 0.0 ? ct[1] / std::sqrt(ct[0] * ct[3]) : kNan;
+        if (gain.size() == 1) {
+          r.gain_abs_std = std::sqrt(std::max(0.0, cg[0] * s2)) * d.scale;
+          if (d.real_gain) r.gain_phase_std_rad = 0.0;
+        } else {
+          const double ga = std::hypot(gain[0], gain[1]);
+          if (ga > 0.0) {
+            const double v = (gain[0] * gain[0] * cg[0] + 2.0 * gain[0] * gain[1] * cg[1] +
+                              gain[1] * gain[1] * cg[3]) /
+                             (ga * ga);
+            r.gain_abs_std = std::sqrt(std::max(0.0, v * s2)) * d.scale;
+            // arg G = atan2(g_im, g_re): gradient (-g_im, g_re) / |G|^2.
+            const double vp = (gain[1] * gain[1] * cg[0] - 2.0 * gain[0] * gain[1] * cg[1] +
+                               gain[0] * gain[0] * cg[3]) /
+                              (ga * ga * ga * ga);
+            r.gain_phase_std_rad = std::sqrt(std::max(0.0, vp * s2));
+          }
+        }
+      }
+    }
+  }
+
+  // Unweighted quality in the data's units.
+  std::vector<double> used_f(d.f);
+  const std::vector<Complex> model = evaluate_frf_fit(r, used_f);
+  Complex mean = 0.0;
+  for (std::size_t j = 0; j < lines; ++j) mean += d.y[j];
+  mean /= static_cast<double>(lines);
+  double ss_res = 0.0, ss_tot = 0.0;
+  for (std::size_t j = 0; j < lines; ++j) {
+    Complex y = d.y[j] * d.scale;
+    Complex m = model[j];
+    if (options.conjugate && !d.magnitude) m = std::conj(m);  // compare in the fitted convention
+    ss_res += std::norm(m - y);
+    ss_tot += std::norm(y - mean * d.scale);
+  }
+  r.r_squared = ss_tot > 0.0 ? 1.0 - ss_res / ss_tot : kNan;
+  r.nrmse = ss_tot > 0.0 ? std::sqrt(ss_res / ss_tot) : kNan;
+  r.residual_rms = std::sqrt(ss_res / static_cast<double>(residual_count - params));
+  return r;
+}
+
+std::vector<Complex> evaluate_frf_fit(const FrfFitResult& fit, std::span<const double> f) {
+  std::vector<Complex> out(f.size());
+  const int p = numerator_power(fit.model);
+  for (std::size_t j = 0; j < f.size(); ++j) {
+    const Complex h = frf_shape(fit.model, f[j] / fit.natural_frequency_hz, fit.damping_ratio);
+    if (fit.magnitude_only) {
+      out[j] = Complex(std::abs(fit.gain) * std::abs(h), 0.0);
+      continue;
+    }
+    Complex m = fit.gain * h;
+    if (fit.reference_frequency_hz > 0.0 && f[j] > 0.0) {
+      const double x = f[j] / fit.reference_frequency_hz;
+      if (fit.upper_residual != Complex(0.0)) m += fit.upper_residual * std::pow(x, p);
+      if (fit.lower_residual != Complex(0.0)) m += fit.lower_residual * std::pow(x, p - 2);
+    }
+    out[j] = fit.conjugate ? std::conj(m) : m;
+  }
+  return out;
+}
+
+}  // namespace sdofid

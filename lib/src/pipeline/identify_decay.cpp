@@ -1,0 +1,873 @@
+// identify_free_decay: the free-decay pipeline (THEORY.md sections 1-3).
+//   detrend -> spectrum (dominant mode, weaker modes, noise floor) -> decay window
+//   -> half-cycle peaks -> log decrement -> start values -> Ceres fit of the free response.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <optional>
+#include <string>
+
+#include "fit/fit_quality.hpp"
+#include "dsp/median.hpp"
+#include "sdofid/fit/decay_fit.hpp"
+#include "sdofid/pipeline/identify.hpp"
+#include "sdofid/estimators/log_decrement.hpp"
+#include "sdofid/dsp/peaks.hpp"
+#include "sdofid/dsp/spectrum.hpp"
+
+namespace sdofid {
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+struct LineFit {
+  double a = 0.0, b = 0.0;  // y = a + b (t - t0)
+};
+
+LineFit fit_line(std::span<const double> t, std::span<const double> y) {
+  const auto n = static_cast<double>(y.size());
+  double tm = 0.0, ym = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    tm += t[i] - t[0];
+    ym += y[i];
+  }
+  tm /= n;
+  ym /= n;
+  double sxx = 0.0, sxy = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    const double dt = t[i] - t[0] - tm;
+    sxx += dt * dt;
+    sxy += dt * (y[i] - ym);
+  }
+  LineFit l;
+  l.b = sxx > 0.0 ? sxy / sxx : 0.0;
+  l.a = ym - l.b * tm;
+  return l;
+}
+
+// The noise std from the median line of a spectrum (`floor`): for white noise |X|^2 is
+// exponential with mean sigma^2 sum w^2, whose median is ln 2 times that.
+double noise_from_spectrum(const Spectrum& s, double floor) {
+  return floor / std::sqrt(std::log(2.0) * s.window_energy);
+}
+
+SpectrumOptions decay_spectrum_options() {
+  SpectrumOptions o;
+  o.window = SpectrumOptions::Window::kTrailingHann;
+  o.zero_pad_factor = 2;  // with the log-parabola interpolation, peaks to a small part of a bin
+  return o;
+}
+
+// Coarse search of the variable-projection profile over (f_n, zeta), for records without a
+// usable log decrement (heavy, critical and over-damping, or very few cycles).
+ModeGuess grid_start(std::span<const double> t, std::span<const double> x, double fs, bool drift) {
+  const std::size_t stride = std::max<std::size_t>(1, x.size() / 3000);
+  std::vector<double> ts, xs;
+  for (std::size_t i = 0; i < x.size(); i += stride) {
+    ts.push_back(t[i]);
+    xs.push_back(x[i]);
+  }
+  const double duration = t.back() - t.front();
+  const double f_lo = 0.1 / duration, f_hi = fs / 3.0;
+  ModeGuess best{f_lo, 0.5};
+  double best_rss = std::numeric_limits<double>::infinity();
+  const int nf = 80, nz = 40;
+  for (int i = 0; i < nf; ++i) {
+    const double f = f_lo * std::pow(f_hi / f_lo, i / (nf - 1.0));
+    for (int j = 0; j < nz; ++j) {
+      const double z = 0.02 * std::pow(500.0, j / (nz - 1.0));  // 0.02 .. 10
+      const double rss = profile_rss(ts, xs, f, z, drift);
+      if (rss < best_rss) {
+        best_rss = rss;
+        best = {f, z};
+      }
+    }
+  }
+  return best;
+}
+
+// Every k-th sample, k chosen so that at most max_samples remain and f_max keeps >= 4
+// samples a period: for searches and checks that need not see every sample.
+struct Strided {
+  std::vector<double> t, x;
+};
+Strided strided(std::span<const double> t, std::span<const double> x, double fs, double f_max,
+                std::size_t max_samples) {
+  std::size_t k = (x.size() + max_samples - 1) / max_samples;
+  if (f_max > 0.0) k = std::min(k, static_cast<std::size_t>(std::max(1.0, std::floor(fs / (4.0 * f_max)))));
+  k = std::max<std::size_t>(k, 1);
+  Strided s;
+  for (std::size_t i = 0; i < x.size(); i += k) {
+    s.t.push_back(t[i]);
+    s.x.push_back(x[i]);
+  }
+  return s;
+}
+
+Estimate estimate_from_fit(const DecayFitResult& f) {
+  Estimate e;
+  e.method = "time_fit";
+  e.natural_frequency_hz = f.mode.natural_frequency_hz;
+  e.natural_frequency_hz_std = f.mode.natural_frequency_hz_std;
+  e.damping_ratio = f.mode.damping_ratio;
+  e.damping_ratio_std = f.mode.damping_ratio_std;
+  e.damped_frequency_hz = damped_frequency_hz(e.natural_frequency_hz, e.damping_ratio);
+  e.numbers = {{"offset", f.offset},
+               {"drift_per_s", f.drift_per_s},
+               {"initial_displacement", f.mode.initial_displacement},
+               {"initial_velocity", f.mode.initial_velocity},
+               {"correlation_fn_zeta", f.correlation_fn_zeta},
+               {"extra_modes", static_cast<double>(f.extra_modes.size())}};
+  for (std::size_t k = 0; k < f.extra_modes.size(); ++k) {
+    const std::string p = "extra_mode_" + std::to_string(k + 1) + "_";
+    e.numbers.emplace_back(p + "frequency_hz", f.extra_modes[k].natural_frequency_hz);
+    e.numbers.emplace_back(p + "damping_ratio", f.extra_modes[k].damping_ratio);
+  }
+  if (!f.converged) e.note = "the fit did not converge: " + f.termination;
+  return e;
+}
+
+// The decay rate the data fix best when the fast part is not resolved: the slow exponential's
+// rate w_n (zeta - sqrt(zeta^2 - 1)) when over-damped, the envelope's zeta w_n below (THEORY.md
+// section 2).
+double slow_rate_per_s(double fn_hz, double zeta) {
+  const double wn = kTwoPi * fn_hz;
+  return zeta > 1.0 ? wn * (zeta - std::sqrt(zeta * zeta - 1.0)) : zeta * wn;
+}
+
+// The 95 % profile-likelihood interval of zeta for a fit without oscillation: the zeta whose
+// best f_n (with the amplitudes, offset and drift profiled out, as profile_rss does) raises the
+// RSS by at most chi^2_1(0.95) = 3.84 sigma^2. Walks out from the estimate in steps that start
+// at a quarter of the curvature's std and grow by half each time, then bisects the crossing;
+// still inside at zeta_hat / 1000 or 100 zeta_hat, the interval is open there. At each zeta,
+// f_n is searched around the value that keeps the slow decay rate of the previous step.
+struct ProfileInterval {
+  double zeta_low = kNaN, zeta_high = kNaN;  // 0 and inf when open
+  double fn_low = kNaN, fn_high = kNaN;      // the range of the best f_n inside the interval
+};
+ProfileInterval profile_interval(std::span<const double> t, std::span<const double> x,
+                                 double fn_hat, double zeta_hat, double zeta_std, bool drift,
+                                 std::size_t parameters) {
+  ProfileInterval out;
+  const double rss_hat = profile_rss(t, x, fn_hat, zeta_hat, drift);
+  const double dof = static_cast<double>(x.size()) - static_cast<double>(parameters);
+  if (!(rss_hat > 0.0) || !(dof > 0.0) || !(zeta_hat > 0.0)) return out;
+  const double limit = rss_hat + 3.84 * rss_hat / dof;
+  // Best f_n at this zeta: a 9-point scan of log f over a factor 1.6 either side of `centre`,
+  // then golden section around the best point. Returns (f, rss).
+  const auto best_fn = [&](double zeta, double centre) {
+    constexpr int kScan = 9;
+    const double span = std::log(1.6), h = 2.0 * span / (kScan - 1);
+    const auto rss_at = [&](double u) {
+      return profile_rss(t, x, centre * std::exp(u), zeta, drift);
+    };
+    double best_u = 0.0, best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kScan; ++i) {
+      const double u = -span + h * i, r = rss_at(u);
+      if (r < best) best = r, best_u = u;
+    }
+    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+    double a = best_u - h, b = best_u + h;
+    double c = b - g * (b - a), d = a + g * (b - a), fc = rss_at(c), fd = rss_at(d);
+    for (int it = 0; it < 16; ++it) {
+      if (fc < fd) {
+        b = d, d = c, fd = fc, c = b - g * (b - a), fc = rss_at(c);
+      } else {
+        a = c, c = d, fc = fd, d = a + g * (b - a), fd = rss_at(d);
+      }
+    }
+    if (std::min(fc, fd) < best) best = std::min(fc, fd), best_u = fc < fd ? c : d;
+    return std::pair{centre * std::exp(best_u), best};
+  };
+  // The f_n at zeta that keeps the slow decay rate of (fn, zeta_from).
+  const auto along = [](double fn, double zeta_from, double zeta) {
+    return slow_rate_per_s(fn, zeta_from) / slow_rate_per_s(1.0, zeta);
+  };
+  out.fn_low = out.fn_high = fn_hat;
+  for (const int dir : {-1, +1}) {
+    double h = std::max(0.25 * (zeta_std > 0.0 ? zeta_std : 0.01 * zeta_hat), 1e-4 * zeta_hat);
+    double z_in = zeta_hat, f_in = fn_hat;
+    double edge = dir < 0 ? 0.0 : std::numeric_limits<double>::infinity();  // open
+    for (int k = 0; k < 60; ++k, h *= 1.5) {
+      double z = z_in + dir * h;
+      if (dir < 0 && z < 0.5 * z_in) z = 0.5 * z_in;  // geometric towards zero
+      if (z < 1e-3 * zeta_hat || z > 100.0 * zeta_hat) break;
+      const auto [fn, rss] = best_fn(z, along(f_in, z_in, z));
+      if (rss > limit) {
+        double lo = z_in, hi = z;  // inside, outside
+        for (int b = 0; b < 6; ++b) {
+          const double mid = 0.5 * (lo + hi);
+          (best_fn(mid, along(f_in, z_in, mid)).second > limit ? hi : lo) = mid;
+        }
+        edge = 0.5 * (lo + hi);
+        break;
+      }
+      z_in = z, f_in = fn;
+      out.fn_low = std::min(out.fn_low, fn);
+      out.fn_high = std::max(out.fn_high, fn);
+    }
+    (dir < 0 ? out.zeta_low : out.zeta_high) = edge;
+  }
+  return out;
+}
+
+}  // namespace
+
+Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t channel,
+                                             const IdentifyOptions& opt) {
+  if (channel >= rec.channels.size()) {
+    return make_error(ErrorCode::kInvalidArgument, "no such channel", rec.source);
+  }
+  const std::vector<double>& x_all = rec.channels[channel].values;
+  const std::size_t n = std::min(x_all.size(), rec.time_s.size());
+  constexpr std::size_t kMinSamples = 16;
+  constexpr std::size_t kShortWindow = std::size_t{1} << 12;  // see section 6
+  if (n < kMinSamples) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "too few samples for a free decay: " + std::to_string(n) + ", need at least " +
+                          std::to_string(kMinSamples),
+                      rec.source);
+  }
+  const double fs = rec.sample_rate_hz;
+  if (!(fs > 0.0) || !std::isfinite(fs)) {
+    return make_error(ErrorCode::kMalformedInput, "the sample rate is not positive", rec.source);
+  }
+  const std::span<const double> t_all(rec.time_s.data(), n);
+  // Constant when no sample differs from the first (found at once in a signal that varies,
+  // where a scan for the extremes would read the whole record).
+  const auto first_other =
+      std::find_if(x_all.begin() + 1, x_all.begin() + static_cast<std::ptrdiff_t>(n),
+                   [x0 = x_all[0]](double v) { return v != x0; });
+  if (first_other == x_all.begin() + static_cast<std::ptrdiff_t>(n)) {
+    return make_error(
+        ErrorCode::kNotIdentifiable,
+        "the signal is constant (" + fmt("%g", x_all[0]) + "): nothing oscillates or decays",
+        rec.source);
+  }
+
+  Identification id;
+  id.kind = "free_decay";
+  id.source = rec.source;
+  id.channel = rec.channels[channel].name;
+  id.sample_rate_hz = fs;
+  id.samples = n;
+  id.mass_kg = opt.mass_kg;
+
+  // 1. The analysed signal: the record, or its band-passed version when a band is given.
+  std::vector<double> filtered;  // only with a band; otherwise x views the record
+  std::span<const double> x(x_all.data(), n);
+  double band_edge_hz = 0.0;
+  if (opt.band) {
+    const Band b = *opt.band;
+    if (!(b.low_hz >= 0.0) || !(b.high_hz > b.low_hz) || b.low_hz >= fs / 2.0) {
+      return make_error(ErrorCode::kInvalidArgument,
+                        "the band " + fmt("%g", b.low_hz) + ":" + fmt("%g", b.high_hz) +
+                            " Hz is empty or above the Nyquist frequency " + fmt("%g", fs / 2) + " Hz");
+    }
+    constexpr double kEdge = 0.1;
+    filtered = bandpass(x, fs, b.low_hz, b.high_hz, kEdge);
+    x = filtered;
+    band_edge_hz = kEdge * (b.high_hz - b.low_hz);
+    id.band = b;
+  }
+
+  // 2. Equilibrium line, spectrum, dominant mode, noise floor.
+  const LineFit line = fit_line(t_all, x);
+  // The deviation from the equilibrium line, computed where needed: a long record is not
+  // copied (peak memory stays near the record's own size).
+  const auto equilibrium = [&](std::size_t i) { return line.a + line.b * (t_all[i] - t_all[0]); };
+  const auto dev = [&](std::size_t i) { return x[i] - equilibrium(i); };
+  const auto detrended = [&](std::size_t from, std::size_t to) {
+    std::vector<double> v(to - from);
+    for (std::size_t i = from; i < to; ++i) v[i - from] = dev(i);
+    return v;
+  };
+  const double duration = t_all[n - 1] - t_all[0];
+  // The spectrum of (at most) the first 2^16 samples from the first large excursion on: enough
+  // to find the modes and the noise floor, and O(1) for long records.
+  double dmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) dmax = std::max(dmax, std::abs(dev(i)));
+  std::size_t k80 = 0;
+  while (k80 + 1 < n && std::abs(dev(k80)) < 0.8 * dmax) ++k80;
+  constexpr std::size_t kSpectrumSamples = 1u << 16;
+  const std::size_t seg0 = n - k80 >= std::min<std::size_t>(n, kSpectrumSamples) ? k80 : n - std::min<std::size_t>(n, kSpectrumSamples);
+  const std::size_t seg_n = std::min(n - seg0, kSpectrumSamples);
+  // Zero-padding refines where a peak lies within a bin; from 2^14 samples on the bins are
+  // fine enough for a start value (the profile scan of section 7 refines it), and without it
+  // the spectrum of a long record costs half as much.
+  SpectrumOptions spectrum_options = decay_spectrum_options();
+  if (seg_n >= kSpectrumSamples / 4) spectrum_options.zero_pad_factor = 1;
+  const Spectrum spec = amplitude_spectrum(detrended(seg0, seg0 + seg_n), fs, spectrum_options);
+  const double seg_duration = t_all[seg0 + seg_n - 1] - t_all[seg0];
+  const double f_search_lo = opt.band ? opt.band->low_hz : 1.5 / seg_duration;
+  const double f_search_hi = opt.band ? std::min(opt.band->high_hz, fs / 2) : fs / 2;
+  const std::vector<SpectralPeak> speaks = spectral_peaks(spec, f_search_lo, f_search_hi, 60, 0.01);
+  const double spec_floor = detail::median(spec.magnitude);
+  const double sigma = noise_from_spectrum(spec, spec_floor);
+  double f_dom = speaks.empty() ? kNaN : speaks.front().frequency_hz;
+  // A dominant "peak" barely above the noise floor is no resonance.
+  if (!speaks.empty() && speaks.front().magnitude < 8.0 * spec_floor) f_dom = kNaN;
+
+  // 3. Start of the free decay: the largest excursion from equilibrium (skips a quiet
+  //    pre-trigger and the rise of an impact); clipped samples at the start are skipped too.
+  // The first sample within 80 % of the largest excursion: the release after a quiet
+  // pre-trigger, the first crest of a record that starts ringing at once.
+  std::size_t k0 = k80;
+  // Back from there to the end of the last quiet stretch (a pre-trigger: at least a period,
+  // or 16 samples, all within 4 noise std of the equilibrium, and their mean square within 6
+  // of its sampling std, sigma^2 sqrt(2 / L), of the noise's: at 10 dB SNR a ringing decay
+  // stays within 4 sigma too); without one, the record start.
+  {
+    const double quiet = 4.0 * sigma;
+    const auto period = static_cast<std::size_t>(std::isfinite(f_dom) ? fs / f_dom : 0.0);
+    const std::size_t need = std::max<std::size_t>(16, period);
+    const double quiet_sum_sq = static_cast<double>(need) * sigma * sigma *
+                                (1.0 + 6.0 * std::sqrt(2.0 / static_cast<double>(need)));
+    std::size_t run = 0, release = 0;
+    double sum_sq = 0.0;  // over the last `need` samples of the run
+    for (std::size_t i = 0; i < k0; ++i) {
+      const double d = dev(i);
+      if (std::abs(d) < quiet) {
+        ++run;
+        sum_sq += d * d;
+        if (run > need) {
+          const double old = dev(i - need);
+          sum_sq -= old * old;
+        }
+      } else {
+        run = 0;
+        sum_sq = 0.0;
+      }
+      if (run >= need && sum_sq <= quiet_sum_sq) release = i + 1;
+    }
+    k0 = release;
+  }
+  {
+    std::size_t clipped = 0;
+    std::size_t k = k0;
+    while (k + 1 < n && x_all[k + 1] == x_all[k0]) ++k, ++clipped;
+    if (clipped >= 2) {
+      id.warnings.push_back("the record is clipped at " + fmt("%g", x_all[k0]) + " (" +
+                            std::to_string(clipped + 1) + " equal samples): the decay starts after them");
+      k0 = k + 1;
+    }
+  }
+  if (opt.band && band_edge_hz > 0.0) {
+    // Skip the band-pass filter's response to the abrupt start.
+    const auto skip = static_cast<std::size_t>(std::ceil(1.0 / band_edge_hz * fs));
+    k0 = std::min(k0 + skip, n - kMinSamples);
+  }
+  if (n - k0 < kMinSamples) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "the largest excursion is at the end of the record: no decay follows it",
+                      rec.source);
+  }
+  const double amp0 = std::abs(dev(k0));
+  if (t_all[k0] - t_all[0] > 0.02 * duration) {
+    id.warnings.push_back("skipped the first " + fmt("%.4g", t_all[k0] - t_all[0]) +
+                          " s before the decay starts (pre-trigger or excitation)");
+  }
+
+  // 4. Weaker modes riding along (fitted as nuisance modes unless a band isolates the mode).
+  std::vector<ModeGuess> extra;
+  double harmonic = 0.0;  // order of a harmonic of the dominant frequency seen in the spectrum
+  double iso_lo = 0.0, iso_hi = fs / 2.0;
+  if (!opt.band && std::isfinite(f_dom)) {
+    for (std::size_t k = 1; k < speaks.size() && extra.size() < 2; ++k) {
+      const SpectralPeak& p = speaks[k];
+      const double sep = std::abs(p.frequency_hz - f_dom);
+      if (p.magnitude < 0.03 * speaks.front().magnitude || p.magnitude < 12.0 * spec_floor) continue;
+      if (sep < 0.25 * f_dom || sep < 6.0 / seg_duration) continue;
+      // Harmonics of the dominant frequency come from a nonlinearity, not from another mode.
+      const double ratio = p.frequency_hz / f_dom;
+      if (ratio > 1.5 && std::abs(ratio - std::round(ratio)) < 0.06 * std::round(ratio)) {
+        harmonic = std::round(ratio);
+        continue;
+      }
+      // A maximum on the dominant peak's skirt (its leakage, which falls monotonically away
+      // from it, has a noise bump every few lines) is no mode: a mode's peak rises at least
+      // twice above the lowest line between it and the dominant peak (a prominence of 6 dB).
+      if (peak_prominence(spec, p.bin, speaks.front().bin) < 2.0) continue;
+      bool near_other = false;
+      for (const auto& e : extra) near_other |= std::abs(e.natural_frequency_hz - p.frequency_hz) < 0.25 * p.frequency_hz;
+      if (near_other) continue;
+      extra.push_back({p.frequency_hz, 0.01});
+      if (p.frequency_hz < f_dom) iso_lo = std::max(iso_lo, 0.5 * (p.frequency_hz + f_dom));
+      if (p.frequency_hz > f_dom) iso_hi = std::min(iso_hi, 0.5 * (p.frequency_hz + f_dom));
+    }
+  }
+
+  // 5. Half-cycle peaks and log decrement, on a signal isolated around the dominant mode when
+  //    other modes or strong noise would corrupt the peaks.
+  //    Only over the decay's extent: up to the last stretch that noise alone practically never
+  //    makes, and three times as far again, so that a long record whose decay ends early costs
+  //    no more than its decay. A stretch of about a period whose largest excursion exceeds 6
+  //    noise std, or one of 8 periods whose mean square exceeds the noise's sigma^2 by 6 of its
+  //    sampling std sigma^2 sqrt(2 / L) (L samples): this one finds a decay down to an amplitude
+  //    of about 1.2 sigma, where at 10 dB SNR no single excursion reaches 6 sigma.
+  std::size_t k_search = n;
+  if (sigma > 0.0) {
+    const std::size_t block =
+        std::max<std::size_t>(16, std::isfinite(f_dom) ? static_cast<std::size_t>(fs / f_dom) : 16);
+    std::size_t last = k0;
+    double sum_sq = 0.0;
+    std::size_t in_sum = 0;
+    for (std::size_t b = k0; b < n; b += block) {
+      const std::size_t e = std::min(n, b + block);
+      double m = 0.0;
+      for (std::size_t i = b; i < e; ++i) {
+        const double d = dev(i);
+        m = std::max(m, std::abs(d));
+        sum_sq += d * d;
+      }
+      in_sum += e - b;
+      if (m > 6.0 * sigma) last = e;
+      if (in_sum >= 8 * block || e == n) {
+        const double len = static_cast<double>(in_sum);
+        if (sum_sq / len > sigma * sigma * (1.0 + 6.0 * std::sqrt(2.0 / len))) last = e;
+        sum_sq = 0.0;
+        in_sum = 0;
+      }
+    }
+    k_search = std::min(n, last + 3 * (last - k0) + 4 * block);
+  }
+  //    Peaks are measured from the equilibrium line (or from zero in the isolated signal).
+  std::vector<double> isolated;
+  std::span<const double> p_sig(x.data() + k0, k_search - k0);
+  const std::span<const double> t_win0(t_all.data() + k0, k_search - k0);
+  double p_sigma = sigma;
+  PeakOptions po;
+  po.baseline = equilibrium(k0);
+  po.baseline_slope_per_s = line.b;
+  if (std::isfinite(f_dom) && !opt.band && (!extra.empty() || amp0 < 30.0 * sigma)) {
+    const double lo = std::max(iso_lo, 0.6 * f_dom), hi = std::min(iso_hi, 1.4 * f_dom);
+    isolated = bandpass(detrended(k0, k_search), fs, lo, hi, 0.2);
+    p_sig = isolated;
+    p_sigma = sigma * std::sqrt(std::min(1.0, 2.0 * (hi - lo) / fs));
+    po.baseline = po.baseline_slope_per_s = 0.0;
+  }
+  po.hysteresis = std::max(3.0 * p_sigma, 1e-9 * amp0);
+  po.crest_fit = true;  // a measured record has noise; the fit's own error cancels in ratios
+  std::vector<Peak> peaks = find_half_cycle_peaks(t_win0, p_sig, po);
+  // Peaks near the noise are biased upwards (THEORY.md section 7): keep those well above it.
+  const auto weak = std::find_if(peaks.begin(), peaks.end(), [&](const Peak& p) {
+    return std::abs(p.value) < 2.0 * po.hysteresis;
+  });
+  peaks.erase(weak, peaks.end());
+  Expected<LogDecrementResult> ld = log_decrement(peaks);
+
+  // 6. End of the decay: where the envelope falls to a fraction of the noise, at the slowest
+  //    decay the peaks allow (their regression's rate less two std): a window cut short loses
+  //    information, a long one costs only time.
+  std::size_t k_end = n;
+  if (ld && ld->damping_ratio_regression - 2.0 * ld->damping_ratio_regression_std > 0.0 &&
+      sigma > 0.0) {
+    const double a_last = ld->peak_value.back();
+    const double alpha = (ld->delta_regression - 2.0 * ld->delta_regression_std) *
+                         ld->damped_frequency_hz;  // zeta w_n = delta f_d
+    const double t_env = ld->peak_time_s.back() + std::log(std::max(a_last / (0.3 * sigma), 1.0)) / alpha;
+    if (t_env < t_all[n - 1]) {
+      k_end = static_cast<std::size_t>(std::lower_bound(t_all.begin(), t_all.end(), t_env) - t_all.begin());
+    }
+  } else if (!ld && sigma > 0.0) {
+    std::size_t last = k0;
+    for (std::size_t i = k0; i < n; ++i) {
+      if (std::abs(dev(i)) > 3.0 * sigma) last = i;
+    }
+    // Without oscillation the slow exponential's tail still informs; cut only a long flat tail.
+    k_end = std::min(n, last + 3 * (last - k0) + kMinSamples);
+  }
+  //    A short window saves no time and loses information: at low SNR the rules above judge
+  //    from peaks and excursions that noise hides, and end the window where the decay still
+  //    informs (at 10 dB, zeta = 0.2 and 100 samples a period they kept 64 of 398 samples, with
+  //    gross errors the whole record's likelihood rejects). Up to 2^12 samples from the start
+  //    (the size of the fit's own subset), the window runs on to the end of the record, or to a
+  //    period before a new event: an excursion beyond 6 noise std, which noise alone practically
+  //    never makes (a second hit).
+  if (sigma > 0.0) {
+    const std::size_t k_max = std::min(n, k0 + kShortWindow);
+    std::size_t k = k_end;
+    while (k < k_max && !(std::abs(dev(k)) > 6.0 * sigma)) ++k;
+    const auto back = static_cast<std::size_t>(std::isfinite(f_dom) ? fs / f_dom : 16.0);
+    if (k == k_max) {
+      k_end = std::max(k_end, k_max);
+    } else if (k > k_end + back) {
+      k_end = k - back;
+    }
+  }
+  k_end = std::max(k_end, std::min(n, k0 + 4 * kMinSamples));
+  const std::span<const double> tw(t_all.data() + k0, k_end - k0);
+  const std::span<const double> xw(x.data() + k0, k_end - k0);
+  id.window_start_s = tw.front();
+  id.window_end_s = tw.back();
+  id.samples_used = tw.size();
+
+  // 7. Start values.
+  const bool oscillating = ld.has_value() && ld->cycles >= 2 && ld->damping_ratio_regression < 0.6;
+  // Without oscillation there is no resonance peak: the spectrum's maxima are window artefacts.
+  if (!oscillating) {
+    extra.clear();
+    harmonic = 0.0;
+  }
+  const bool drift = opt.remove_drift.value_or(
+      oscillating && std::abs(line.b) * (tw.back() - tw.front()) > 2.0 * sigma);
+  ModeGuess start;
+  if (oscillating) {
+    const double z = std::clamp(ld->damping_ratio_regression, 1e-6, 0.9);
+    const double fd = std::isfinite(f_dom) ? f_dom : ld->damped_frequency_hz;
+    start = {fd / std::sqrt(1.0 - z * z), z};
+    // Refine on the variable-projection profile: the cost has a local minimum every 1/T in
+    // frequency for a long record, so the start must be within a fraction of that.
+    const double span = tw.back() - tw.front();
+    const double df = 0.2 / span;
+    // A subset of 2^12 samples, as sparse as that takes: the search spans +-1/T, far less
+    // than the spacing fs / stride of the aliases an undersampled subset has.
+    const Strided sub = strided(tw, xw, fs, 0.0, 1u << 12);
+    ModeGuess best = start;
+    double best_rss = std::numeric_limits<double>::infinity();
+    const auto try_guess = [&](const ModeGuess& g) {
+      if (!(g.natural_frequency_hz > 0)) return false;
+      const double rss = profile_rss(sub.t, sub.x, g.natural_frequency_hz, g.damping_ratio, drift);
+      if (!(rss < best_rss)) return false;
+      best_rss = rss;
+      best = g;
+      return true;
+    };
+    // Frequency first (the cost is far steeper in f than in zeta), then zeta at the best
+    // frequency, then frequency again only if zeta moved.
+    const auto scan_frequency = [&](double zeta) {
+      const double f0 = best.natural_frequency_hz;
+      for (int i = -5; i <= 5; ++i) try_guess({f0 + i * df, zeta});
+    };
+    scan_frequency(start.damping_ratio);
+    bool moved = false;
+    for (double zf : {0.3, 3.0}) {
+      moved |= try_guess({best.natural_frequency_hz, std::min(start.damping_ratio * zf, 0.95)});
+    }
+    if (moved) scan_frequency(best.damping_ratio);
+    start = best;
+  } else {
+    start = grid_start(tw, xw, fs, drift);
+  }
+
+  // 8. The nonlinear fit, recommended estimate.
+  DecayFitOptions fo;
+  fo.initial = start;
+  // Weaker modes enter the fit only through the residual test below, where they must earn
+  // their four parameters; the spectral candidates above only isolate the peaks.
+  fo.extra_modes.clear();
+  fo.fit_drift = drift;
+  fo.max_iterations = opt.max_iterations;
+  Expected<DecayFitResult> fit = fit_free_decay(tw, xw, fo);
+  if (!fit) {
+    fit.error().file = rec.source;
+    return std::unexpected(fit.error());
+  }
+  // A fit that wandered off (or a poor start) gets one more try from the profile grid.
+  if (!fit->converged || fit->r_squared < 0.5 || !(fit->mode.natural_frequency_hz < fs / 2)) {
+    fo.initial = grid_start(tw, xw, fs, drift);
+    Expected<DecayFitResult> second = fit_free_decay(tw, xw, fo);
+    if (second && second->r_squared > fit->r_squared) fit = std::move(second);
+  }
+  // 10 (checked below, for the final fit). Does the frequency drift with amplitude? Fit the early
+  //     (large) and the late (small) part of the window separately and compare their damped
+  //     periods. (Each part is at most 2^12 strided samples: on a helper thread, which starts
+  //     1-3 ms late on a loaded VM, this was slower than in turn.)
+  const auto drift_warning = [&tw, &xw, fs](
+                                 const DecayFitResult& f,
+                                 const DecayFitOptions& fit_options) -> std::optional<std::string> {
+    const double fd_fit = damped_frequency_hz(f.mode.natural_frequency_hz, f.mode.damping_ratio);
+    const double cycles = fd_fit * (tw.back() - tw.front());
+    if (!(f.mode.damping_ratio < 0.3 && cycles >= 4.0)) return std::nullopt;
+    const double alpha = f.mode.damping_ratio * kTwoPi * f.mode.natural_frequency_hz;
+    const double t_split = std::min(tw.front() + 0.5 * (tw.back() - tw.front()),
+                                    tw.front() + std::log(1.0 / 0.35) / alpha);
+    const auto split =
+        static_cast<std::size_t>(std::lower_bound(tw.begin(), tw.end(), t_split) - tw.begin());
+    DecayFitOptions so = fit_options;
+    so.function_tolerance = 1e-10;  // started at the whole window's optimum: a few steps do
+    so.initial = {f.mode.natural_frequency_hz, f.mode.damping_ratio};
+    so.extra_modes.clear();
+    for (const auto& m : f.extra_modes)
+      so.extra_modes.push_back({m.natural_frequency_hz, m.damping_ratio});
+    const double min_cycles = 1.5;
+    if (!(fd_fit * (tw[split] - tw.front()) >= min_cycles &&
+          fd_fit * (tw.back() - tw[split]) >= min_cycles)) {
+      return std::nullopt;
+    }
+    double f_top = f.mode.natural_frequency_hz;
+    for (const auto& m : f.extra_modes) f_top = std::max(f_top, m.natural_frequency_hz);
+    const Strided a = strided(tw.subspan(0, split), xw.subspan(0, split), fs, f_top, 1u << 12);
+    const Strided b = strided(tw.subspan(split), xw.subspan(split), fs, f_top, 1u << 12);
+    // Gauss-Newton steps from the whole window's optimum settle at once where the frequency
+    // holds (most records); where it drifts they may not, and Ceres' search takes over.
+    const auto part_fit = [&so](const Strided& part) {
+      DecayFitOptions gn = so;
+      gn.gauss_newton_only = true;
+      Expected<DecayFitResult> f = fit_free_decay(part.t, part.x, gn);
+      return f && f->converged ? f : fit_free_decay(part.t, part.x, so);
+    };
+    const Expected<DecayFitResult> early = part_fit(a);
+    const Expected<DecayFitResult> late_fit = part_fit(b);
+    if (!(early && late_fit && early->covariance_ok && late_fit->covariance_ok &&
+          early->converged && late_fit->converged)) {
+      return std::nullopt;
+    }
+    const DecayFitResult& late = *late_fit;
+    const double f1 =
+        damped_frequency_hz(early->mode.natural_frequency_hz, early->mode.damping_ratio);
+    const double f2 = damped_frequency_hz(late.mode.natural_frequency_hz, late.mode.damping_ratio);
+    const double se =
+        std::hypot(early->mode.natural_frequency_hz_std, late.mode.natural_frequency_hz_std);
+    if (f1 > 0 && f2 > 0 && std::abs(f2 - f1) > 0.02 * f1 && std::abs(f2 - f1) > 4.0 * se) {
+      return "the frequency drifts with amplitude: the period " +
+             std::string(f2 > f1 ? "shortens" : "lengthens") + " from " + fmt("%.4g", 1.0 / f1) +
+             " s to " + fmt("%.4g", 1.0 / f2) +
+             " s as the oscillation decays (amplitude-dependent stiffness); "
+             "f_n is an average over the window";
+    }
+    return std::nullopt;
+  };
+  // A weaker mode the first look missed shows in the residual's spectrum: add it while it
+  //    explains significantly more (F ratio of the extra four parameters) and refit.
+  // Not for a visibly nonlinear record: its residual holds distortion, not modes.
+  while (!opt.band && oscillating && harmonic == 0.0 && fit->converged && fit->nrmse > 1e-6 &&
+         fo.extra_modes.size() < 2) {
+    // The residual of the window's first (at most) 2^16 samples, where the modes are largest:
+    // as for the first spectrum, O(1) for long records.
+    const std::size_t rn = std::min(xw.size(), kSpectrumSamples);
+    std::vector<double> res = evaluate_free_decay(*fit, tw.subspan(0, rn));
+    for (std::size_t i = 0; i < rn; ++i) res[i] = xw[i] - res[i];
+    // Not zero-padded (half the cost): a candidate needs no finer frequency than a bin (the fit
+    // refines it), and its interpolated height and the median floor are about those of the
+    // padded spectrum.
+    SpectrumOptions ro = decay_spectrum_options();
+    ro.zero_pad_factor = 1;
+    const Spectrum rs = amplitude_spectrum(res, fs, ro);
+    const auto rp = spectral_peaks(rs, 3.0 / (tw[rn - 1] - tw.front()), fs / 2, 60, 0.0);
+    const double fm = fit->mode.natural_frequency_hz;
+    const double rfloor = detail::median(rs.magnitude);
+    const SpectralPeak* cand = nullptr;
+    for (const auto& p : rp) {
+      const double ratio = p.frequency_hz / fm;
+      const bool harm = ratio > 1.5 && std::abs(ratio - std::round(ratio)) < 0.06 * std::round(ratio);
+      bool known = std::abs(p.frequency_hz - fm) < 0.25 * fm;
+      for (const auto& e : fo.extra_modes) known |= std::abs(p.frequency_hz - e.natural_frequency_hz) < 0.25 * p.frequency_hz;
+      if (!harm && !known) {
+        cand = &p;
+        break;
+      }
+    }
+    if (cand == nullptr || cand->magnitude < 12.0 * rfloor) break;
+    DecayFitOptions fo2 = fo;
+    fo2.initial = {fit->mode.natural_frequency_hz, fit->mode.damping_ratio};
+    fo2.extra_modes.clear();
+    for (const auto& m : fit->extra_modes) fo2.extra_modes.push_back({m.natural_frequency_hz, m.damping_ratio});
+    fo2.extra_modes.push_back({cand->frequency_hz, 0.01});
+    Expected<DecayFitResult> more = fit_free_decay(tw, xw, fo2);
+    if (!more || !more->converged) break;
+    const double rss1 = fit->residual_rms * fit->residual_rms * static_cast<double>(fit->residuals - fit->parameters);
+    const double rss2 = more->residual_rms * more->residual_rms * static_cast<double>(more->residuals - more->parameters);
+    const double f_add = (rss1 - rss2) / 4.0 / (rss2 / static_cast<double>(more->residuals - more->parameters));
+    if (!(f_add > 25.0)) break;
+    fo = fo2;
+    fit = std::move(more);
+  }
+  std::optional<std::string> drift_message = drift_warning(*fit, fo);
+  extra = fo.extra_modes;
+  const DecayFitResult& f = *fit;
+
+  // 9. Is there a decay at all? Explained variance against the residual (an F ratio).
+  const double p_count = static_cast<double>(f.parameters);
+  const double dof = static_cast<double>(f.residuals) - p_count;
+  const double r2 = std::clamp(f.r_squared, 0.0, 1.0 - 1e-300);
+  const double f_ratio = r2 / (1.0 - r2) * dof / p_count;
+  if (!(f_ratio > 15.0)) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "no free decay found: the best-fitting oscillator explains only " +
+                          fmt("%.1f", 100.0 * f.r_squared) + " % of the signal (noise without a decay?)",
+                      rec.source);
+  }
+  const double fd_fit = damped_frequency_hz(f.mode.natural_frequency_hz, f.mode.damping_ratio);
+  const double cycles = fd_fit * (tw.back() - tw.front());
+  if (f.mode.damping_ratio < 0.2 && cycles < 1.0) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "too few cycles: the analysed window holds " + fmt("%.2f", cycles) +
+                          " cycles of the " + fmt("%.4g", fd_fit) + " Hz oscillation, need at least 1",
+                      rec.source);
+  }
+  if (!(f.mode.natural_frequency_hz < fs / 2.0)) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "the identified frequency " + fmt("%.4g", f.mode.natural_frequency_hz) +
+                          " Hz is above the Nyquist frequency: the record is undersampled",
+                      rec.source);
+  }
+  const double decay_ratio = std::exp(-f.mode.damping_ratio * kTwoPi * f.mode.natural_frequency_hz *
+                                      (tw.back() - tw.front()));
+  if (decay_ratio > 0.95) {
+    id.warnings.push_back("the oscillation hardly decays in the analysed window (to " +
+                          fmt("%.1f", 100 * decay_ratio) + " %): the damping estimate is weak");
+  }
+
+  // 10. (started in section 8)
+  if (drift_message) id.warnings.push_back(std::move(*drift_message));
+
+  // 11. Estimates.
+  Estimate fit_est = estimate_from_fit(f);
+  // Without oscillation the std from the curvature at the optimum can understate the
+  // uncertainty badly: over-damped, the fast exponential may be over within a sample or two,
+  // and then (f_n, zeta) slide along a ridge on which only the slow decay rate is fixed. The
+  // profile-likelihood interval of zeta says how far; where it is much wider than +-1.96 std,
+  // the std is widened to cover it (infinite where the interval is open).
+  if (!oscillating) {
+    const Strided sub = strided(tw, xw, fs, 0.0, 1u << 12);
+    const ProfileInterval pi =
+        profile_interval(sub.t, sub.x, f.mode.natural_frequency_hz, f.mode.damping_ratio,
+                         f.mode.damping_ratio_std, drift, f.parameters);
+    const double z = f.mode.damping_ratio, fn = f.mode.natural_frequency_hz;
+    const double z_std = std::max(z - pi.zeta_low, pi.zeta_high - z) / 1.96;
+    const double fn_std = std::max(fn - pi.fn_low, pi.fn_high - fn) / 1.96;
+    fit_est.numbers.emplace_back("decay_rate_per_s", slow_rate_per_s(fn, z));
+    fit_est.numbers.emplace_back("zeta_95_low", pi.zeta_low);
+    fit_est.numbers.emplace_back("zeta_95_high", pi.zeta_high);
+    // Each std is widened where the profile says far more (also where the curvature gave none).
+    const auto wider = [](double profile, double curvature) {
+      return !std::isnan(profile) && !(profile <= 1.5 * curvature);
+    };
+    const bool wide_z = wider(z_std, fit_est.damping_ratio_std);
+    const bool wide_f = wider(fn_std, fit_est.natural_frequency_hz_std);
+    // Why f_n and zeta are not determined at all, if they are not: the slow exponential hardly
+    // decays in the window (it cannot be told from the offset; the one decay the record shows
+    // is the fast one's), or the interval of zeta is open above.
+    std::string undetermined;
+    const double slow_decay = slow_rate_per_s(fn, z) * (tw.back() - tw.front());
+    if (z > 1.0 && slow_decay < 0.1) {
+      undetermined = "the slow exponential of the fitted over-damped response falls by only " +
+                     fmt("%.2g", 100.0 * (1.0 - std::exp(-slow_decay))) +
+                     " % over the window: it cannot be told from the offset, so f_n and zeta are "
+                     "not determined, only one decay rate (" +
+                     fmt("%.4g", kTwoPi * fn * (z + std::sqrt(z * z - 1.0))) + " 1/s)";
+    } else if (wide_z && !std::isfinite(pi.zeta_high)) {
+      undetermined = "the record bounds zeta only from below (zeta >= " + fmt("%.3g", pi.zeta_low) +
+                     " at 95 %): f_n and zeta are not determined apart, only the slow decay rate " +
+                     fmt("%.4g", slow_rate_per_s(fn, z)) +
+                     " 1/s (the fast part of an over-damped response is over within a sample or "
+                     "two)";
+    }
+    if (!undetermined.empty()) {
+      fit_est.damping_ratio_std = fit_est.natural_frequency_hz_std =
+          std::numeric_limits<double>::infinity();
+      id.warnings.push_back(undetermined + "; their std is infinite");
+    } else if (wide_z || wide_f) {
+      if (wide_z) fit_est.damping_ratio_std = z_std;
+      if (wide_f) fit_est.natural_frequency_hz_std = fn_std;
+      id.warnings.push_back(
+          "f_n and zeta are poorly determined: the 95 % profile-likelihood interval of zeta is " +
+          fmt("%.3g", pi.zeta_low) + " .. " + fmt("%.3g", pi.zeta_high) + " (f_n " +
+          fmt("%.4g", pi.fn_low) + " .. " + fmt("%.4g", pi.fn_high) +
+          " Hz), far from +-1.96 std of the curvature; the std covers it");
+    }
+  }
+  id.estimates.push_back(fit_est);
+  if (ld) {
+    Estimate e;
+    e.method = "log_decrement";
+    e.damping_ratio = ld->damping_ratio_n_cycles;
+    e.damped_frequency_hz = ld->damped_frequency_hz;
+    e.natural_frequency_hz = ld->damped_frequency_hz /
+                             std::sqrt(1.0 - ld->damping_ratio_n_cycles * ld->damping_ratio_n_cycles);
+    e.numbers = {{"cycles", static_cast<double>(ld->cycles)}, {"delta", ld->delta_n_cycles}};
+    // The half-cycle peaks in the analysed window, in the record's units (on the equilibrium
+    // line), for plots: the heights the decrement was taken from.
+    std::vector<double> peak_t, peak_x;
+    for (const Peak& p : peaks) {
+      if (p.time_s > tw.back()) break;
+      peak_t.push_back(p.time_s);
+      peak_x.push_back(p.value + line.a + line.b * (p.time_s - t_all[0]));  // on the line
+    }
+    e.series = {{"cycle_amplitude", ld->cycle_amplitude},
+                {"cycle_delta", ld->cycle_delta},
+                {"cycle_damping_ratio", ld->cycle_damping_ratio},
+                {"cycle_period_s", ld->cycle_period_s},
+                {"peak_time_s", std::move(peak_t)},
+                {"peak_record_value", std::move(peak_x)}};
+    id.estimates.push_back(e);
+
+    Estimate r;
+    r.method = "log_decrement_regression";
+    r.damping_ratio = ld->damping_ratio_regression;
+    r.damping_ratio_std = ld->damping_ratio_regression_std;
+    r.damped_frequency_hz = ld->damped_frequency_hz;
+    r.natural_frequency_hz = ld->natural_frequency_hz;
+    const double dz = std::sqrt(std::max(0.0, 1.0 - ld->damping_ratio_regression * ld->damping_ratio_regression));
+    r.natural_frequency_hz_std = ld->damped_frequency_hz_std / (dz > 0 ? dz : 1.0);
+    r.numbers = {{"delta", ld->delta_regression},
+                 {"delta_std", ld->delta_regression_std},
+                 {"log_residual_rms", ld->log_residual_rms},
+                 {"cycles", static_cast<double>(ld->cycles)}};
+    r.series = {{"table_amplitude", ld->table_amplitude},
+                {"table_damping_ratio", ld->table_damping_ratio},
+                {"table_damping_ratio_std", ld->table_damping_ratio_std},
+                {"table_period_s", ld->table_period_s}};
+    r.note = "zeta against amplitude in the series table_amplitude / table_damping_ratio";
+    id.estimates.push_back(r);
+
+    // Only amplitude classes well above the noise: near it, noise biases the peaks upwards
+    // and the decrement low, which would look like amplitude-dependent damping.
+    std::size_t last = ld->table_damping_ratio.size();
+    while (last > 0 && ld->table_amplitude[last - 1] < 20.0 * f.residual_rms) --last;
+    if (last >= 2) {
+      const double z1 = ld->table_damping_ratio.front(), z2 = ld->table_damping_ratio[last - 1];
+      const double s1 = ld->table_damping_ratio_std.front(), s2 = ld->table_damping_ratio_std[last - 1];
+      const double se = std::hypot(s1, s2);
+      if (std::abs(z1 - z2) > 0.25 * std::max(z1, z2) && std::abs(z1 - z2) > 3.0 * se && se > 0) {
+        id.warnings.push_back("the damping changes with amplitude: zeta " + fmt("%.3g", z1) +
+                              " at amplitude " + fmt("%.3g", ld->table_amplitude.front()) + ", " +
+                              fmt("%.3g", z2) + " at " + fmt("%.3g", ld->table_amplitude[last - 1]) +
+                              " (not linear viscous damping)");
+      }
+    }
+  }
+  if (std::isfinite(f_dom) && oscillating) {
+    Estimate s;
+    s.method = "spectrum_peak";
+    s.damped_frequency_hz = f_dom;
+    s.note = "frequency of the largest spectral peak (Hann window, zero-padded FFT): f_d, not f_n";
+    s.numbers = {{"noise_std", sigma}, {"peaks", static_cast<double>(speaks.size())}};
+    id.estimates.push_back(s);
+  }
+  id.recommended = fit_est;
+
+  id.fit = detail::fit_quality(f);
+  if (!f.converged) id.warnings.push_back("the time-domain fit did not converge: " + f.termination);
+  if (harmonic > 0.0) {
+    id.warnings.push_back("the spectrum shows a harmonic at " + fmt("%.0f", harmonic) +
+                          " x f_d: the oscillator is not quite linear");
+  }
+  if (!extra.empty()) {
+    id.warnings.push_back(std::to_string(extra.size()) +
+                          " weaker mode(s) ride along; fitted alongside as nuisance modes (use "
+                          "--band to choose another mode)");
+  }
+  if (opt.mass_kg) {
+    id.physical = physical_parameters(*opt.mass_kg, f.mode.natural_frequency_hz, f.mode.damping_ratio);
+  }
+  if (opt.keep_curves) {
+    id.curves.x.assign(tw.begin(), tw.end());
+    id.curves.data.assign(xw.begin(), xw.end());
+    id.curves.fit = evaluate_free_decay(f, tw);
+  }
+  id.report = "free decay of " + id.channel + ": f_n = " + fmt("%.6g", f.mode.natural_frequency_hz) +
+              " Hz, zeta = " + fmt("%.5g", f.mode.damping_ratio) + " (time-domain fit over " +
+              fmt("%.4g", tw.front()) + " .. " + fmt("%.4g", tw.back()) + " s, R^2 = " +
+              fmt("%.4f", f.r_squared) + ")";
+  return id;
+}
+
+}  // namespace sdofid

@@ -1,0 +1,97 @@
+// identify_file: from a path to an identification, choosing the reader and the route.
+#include <string>
+
+#include "io/file_kind.hpp"
+#include "sdofid/io/csv.hpp"
+#include "sdofid/io/frf.hpp"
+#include "sdofid/pipeline/identify.hpp"
+#include "sdofid/io/uff.hpp"
+
+namespace sdofid {
+namespace {
+
+Expected<Identification> from_uff(const std::filesystem::path& path, const FileOptions& o) {
+  auto blocks = read_uff58(path);
+  if (!blocks) return std::unexpected(blocks.error());
+  const std::size_t nb = blocks->size();
+  std::size_t index = 0;
+  if (o.block) {
+    if (*o.block < 1 || *o.block > nb) {
+      return make_error(ErrorCode::kInvalidArgument,
+                        "--block " + std::to_string(*o.block) + " does not exist: the file has " +
+                            std::to_string(nb) + " dataset-58 block(s)",
+                        path.string());
+    }
+    index = *o.block - 1;
+  } else if (nb > 1) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "the file has " + std::to_string(nb) + " dataset-58 blocks: choose one with --block 1.." +
+                          std::to_string(nb),
+                      path.string());
+  }
+  const UffFunction& fn = (*blocks)[index];
+  if (fn.function_type == 1) {
+    auto rec = to_time_record(fn, path.string());
+    if (!rec) return std::unexpected(rec.error());
+    auto id = identify_free_decay(*rec, 0, o.identify);
+    if (id) id->channel = "block " + std::to_string(index + 1);
+    return id;
+  }
+  auto frf = to_frf_record(fn, path.string());
+  if (!frf) return std::unexpected(frf.error());
+  return identify_frf(*frf, o.identify);
+}
+
+}  // namespace
+
+Expected<Identification> identify_file(const std::filesystem::path& path, const FileOptions& o) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    return make_error(ErrorCode::kIo, "no such file", path.string());
+  }
+  if (std::filesystem::is_directory(path, ec)) {
+    return make_error(ErrorCode::kIo, "is a directory, not a record", path.string());
+  }
+  if (detail::is_uff_file(path)) return from_uff(path, o);
+
+  auto table = read_csv(path);
+  if (!table) return std::unexpected(table.error());
+  if (looks_like_frf_table(*table)) {
+    auto frf = to_frf_record(*table, o.column);
+    if (!frf) return std::unexpected(frf.error());
+    return identify_frf(*frf, o.identify);
+  }
+
+  TimeRecordOptions to;
+  to.sample_rate_hz = o.sample_rate_hz;
+  auto rec = to_time_record(std::move(*table), to);
+  if (!rec) return std::unexpected(rec.error());
+  const std::size_t channels = rec->channels.size();
+  const bool sweep_chosen = !o.input.empty() || !o.output.empty();
+  if (!o.column.empty() || channels == 1 || (!sweep_chosen && !o.frf && channels > 2)) {
+    auto ch = select_channel(*rec, o.column);
+    if (!ch) return std::unexpected(ch.error());
+    return identify_free_decay(*rec, *ch, o.identify);
+  }
+  // Input/output record: input defaults to the first channel, output to the next.
+  std::size_t in = 0, out = 1;
+  if (!o.input.empty()) {
+    auto c = select_channel(*rec, o.input);
+    if (!c) return std::unexpected(c.error());
+    in = *c;
+  }
+  if (!o.output.empty()) {
+    auto c = select_channel(*rec, o.output);
+    if (!c) return std::unexpected(c.error());
+    out = *c;
+  } else {
+    out = in + 1 < channels ? in + 1 : 0;
+  }
+  if (in == out || in >= channels || out >= channels) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "a sweep needs two different columns for input and output", path.string());
+  }
+  return identify_sweep(*rec, in, out, o.frf, o.identify);
+}
+
+}  // namespace sdofid
