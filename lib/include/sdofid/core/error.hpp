@@ -47,6 +47,7 @@ enum class ExitCode : int {
   kIo = 3,               ///< input cannot be read
   kMalformedInput = 4,   ///< input is not a valid record
   kNotIdentifiable = 5,  ///< valid record, no identifiable oscillator in it
+  kSuspect = 6,          ///< identified, but the result is suspect (Status::kSuspect)
 };
 
 /// The exit code that goes with an error code.

@@ -66,6 +66,55 @@ struct Curves {
   std::vector<double> fit_imag;
 };
 
+/// How far a result can be trusted (the first rule: no confident wrong number). kSuspect: the
+/// numbers are printed, `warnings` say why they may be wrong, and the CLI exits 6.
+enum class Status { kOk, kSuspect };
+
+/// What a channel of a record is taken to be.
+enum class ChannelRole { kResponse, kForce, kBase };
+
+/// How the energy of a decay is dissipated (THEORY.md section 3 for the viscous case).
+enum class DampingModel {
+  kViscous,             ///< exponential envelope: zeta is the viscous damping ratio
+  kCoulomb,             ///< dry friction: a linear envelope
+  kAmplitudeDependent,  ///< f and zeta change with amplitude: see Identification::backbone
+};
+
+/// One mode of a record: the four numbers of the JSON contract, plus its size in each channel.
+struct ModeEstimate {
+  double natural_frequency_hz = kNaN;
+  double natural_frequency_hz_std = kNaN;  ///< NaN: none; +inf: unbounded
+  double damping_ratio = kNaN;
+  double damping_ratio_std = kNaN;
+  /// Amplitude (decays) or residue magnitude (FRFs), one per channel of the record, in the
+  /// channel's own units.
+  std::vector<double> amplitude;
+};
+
+/// One channel's own identification in a record of several responses or FRFs.
+struct ChannelResult {
+  std::string channel;  ///< the column name, or the UFF response node/direction
+  ChannelRole role = ChannelRole::kResponse;
+  std::string quantity;  ///< the measured quantity, e.g. "acceleration", or empty when unknown
+  ModeEstimate estimate;  ///< the channel's own dominant mode
+  std::vector<ModeEstimate> modes;  ///< every mode seen in the channel, by frequency
+  Status status = Status::kOk;
+};
+
+/// One decay of a record holding several (hammer hits, plucks).
+struct HitResult {
+  double start_s = kNaN;
+  double end_s = kNaN;
+  ModeEstimate estimate;
+  Status status = Status::kOk;
+};
+
+/// One row of a backbone: frequency and damping against amplitude (nonlinear decays).
+struct BackbonePoint {
+  double amplitude = kNaN;  ///< in the channel's units
+  ModeEstimate estimate;
+};
+
 /// Everything identified from one record; the same numbers the CLI prints and writes as JSON.
 struct Identification {
   std::string kind;    ///< "free_decay", "frf" or "sweep"
@@ -83,6 +132,12 @@ struct Identification {
   std::string model;             ///< FRF shape fitted ("receptance", ...), empty for decays
   std::optional<double> mass_kg;
   std::optional<PhysicalParameters> physical;  ///< with a known mass (THEORY.md section 1)
+  Status status = Status::kOk;
+  std::vector<ModeEstimate> modes;       ///< every mode, sorted by frequency (one at least)
+  std::vector<ChannelResult> channels;   ///< several responses or FRFs: each channel's own
+  std::vector<HitResult> hits;           ///< several decays: each one's own
+  DampingModel damping_model = DampingModel::kViscous;
+  std::vector<BackbonePoint> backbone;   ///< amplitude-dependent decays
   std::vector<std::string> warnings;
   Curves curves;
   std::string report;            ///< a short human-readable summary
