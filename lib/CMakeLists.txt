@@ -8,11 +8,14 @@ set(SDOFID_SOURCES
   src/dsp/median.cpp
   src/dsp/peaks.cpp
   src/dsp/spectrum.cpp
+  src/dsp/welch.cpp
   src/estimators/half_power.cpp
   src/estimators/log_decrement.cpp
+  src/estimators/random_decrement.cpp
   src/fit/ceres_support.cpp
   src/fit/decay_fit.cpp
   src/fit/frf_fit.cpp
+  src/fit/psd_fit.cpp
   src/fit/sweep.cpp
   src/io/csv.cpp
   src/io/frf.cpp
@@ -24,6 +27,7 @@ set(SDOFID_SOURCES
   src/output/report.cpp
   src/pipeline/api.cpp
   src/pipeline/batch.cpp
+  src/pipeline/identify_ambient.cpp
   src/pipeline/identify_decay.cpp
   src/pipeline/identify_file.cpp
   src/pipeline/identify_frf.cpp
@@ -45,10 +49,13 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/core/record.hpp
   sdofid/dsp/peaks.hpp
   sdofid/dsp/spectrum.hpp
+  sdofid/dsp/welch.hpp
   sdofid/estimators/half_power.hpp
   sdofid/estimators/log_decrement.hpp
+  sdofid/estimators/random_decrement.hpp
   sdofid/fit/decay_fit.hpp
   sdofid/fit/frf_fit.hpp
+  sdofid/fit/psd_fit.hpp
   sdofid/fit/sweep.hpp
   sdofid/io/csv.hpp
   sdofid/io/frf.hpp
@@ -58,6 +65,7 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/model/simulate.hpp
   sdofid/output/plot.hpp
   sdofid/output/report.hpp
+  sdofid/pipeline/ambient.hpp
   sdofid/pipeline/api.hpp
   sdofid/pipeline/batch.hpp
   sdofid/pipeline/identify.hpp)

@@ -111,6 +111,10 @@ int main(int argc, char** argv) try {
   app.add_option("--band", band, "analyse only F1:F2 Hz (choose one mode)");
   app.add_option("--mass", mass, "known mass in kg: also report stiffness k and damping c")
       ->check(CLI::PositiveNumber);
+  std::string kind;
+  app.add_option("--kind", kind,
+                 "force the route: free_decay, frf, sweep, impact, ambient (default: chosen "
+                 "from the record)");
   app.add_flag("--frf", fo.frf, "identify in the frequency domain (FRF tables, sweeps)");
   app.add_option("--model", model,
                  "FRF shape: receptance, mobility, accelerance, base-relative, transmissibility, "
@@ -152,6 +156,10 @@ int main(int argc, char** argv) try {
     fo.identify.band = parse_band(band);
     if (!fo.identify.band)
       return usage_error("--band wants F1:F2 in Hz with 0 <= F1 < F2, got '" + band + "'");
+  }
+  if (!kind.empty()) {
+    fo.kind = sdofid::parse_route(kind);
+    if (!fo.kind) return usage_error("unknown --kind '" + kind + "' (see sdof-id --help)");
   }
   const auto m = sdofid::parse_frf_model(model);
   if (!m) return usage_error("unknown --model '" + model + "' (see sdof-id --help)");

@@ -1,5 +1,6 @@
 #include "sdofid/model/simulate.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
@@ -437,6 +438,86 @@ TimeRecord simulate_sweep(const SweepSimulation& s) {
   }
   rec.channels.push_back(std::move(input));
   rec.channels.push_back(std::move(output));
+  return rec;
+}
+
+namespace {
+
+bool valid_ambient(const AmbientSimulation& s) {
+  if (s.modes.empty() || s.samples < 2 || s.samples > kMaxSamples || !(s.sample_rate_hz > 0.0) || !(s.noise_relative >= 0.0) ||
+      s.quantity == Quantity::kAcceleration) {
+    return false;
+  }
+  const std::size_t m = s.modes.front().shape.size();
+  return m > 0 && std::all_of(s.modes.begin(), s.modes.end(), [&](const AmbientMode& mode) {
+           return mode.shape.size() == m && mode.natural_frequency_hz > 0.0 &&
+                  mode.damping_ratio > 0.0 && mode.damping_ratio < 1.0;
+         });
+}
+
+// One mode's sampled state (displacement, velocity), exactly: x_{k+1} = Phi x_k + L e_k.
+std::vector<double> ambient_mode_series(const AmbientMode& mode, const AmbientSimulation& s,
+                                        NormalSource& normal) {
+  const double w = kTwoPi * mode.natural_frequency_hz, z = mode.damping_ratio;
+  const double wd = w * std::sqrt(1.0 - z * z), dt = 1.0 / s.sample_rate_hz;
+  const double e = std::exp(-z * w * dt), c = std::cos(wd * dt), sn = std::sin(wd * dt);
+  const double p11 = e * (c + z * w / wd * sn), p12 = e * sn / wd;
+  const double p21 = -w * w * e * sn / wd, p22 = e * (c - z * w / wd * sn);
+  const double v = w * w;  // stationary covariance diag(1, w^2)
+  const double q11 = 1.0 - (p11 * p11 + p12 * p12 * v);
+  const double q12 = -(p11 * p21 + p12 * p22 * v);
+  const double q22 = v - (p21 * p21 + p22 * p22 * v);
+  const double l11 = std::sqrt(std::max(q11, 0.0));
+  const double l21 = l11 > 0.0 ? q12 / l11 : 0.0;
+  const double l22 = std::sqrt(std::max(q22 - l21 * l21, 0.0));
+  double x = normal(), y = w * normal();
+  std::vector<double> out(s.samples);
+  const bool velocity = s.quantity == Quantity::kVelocity;
+  for (std::size_t k = 0; k < s.samples; ++k) {
+    out[k] = velocity ? y / w : x;
+    const double a = normal(), b = normal();
+    const double xn = p11 * x + p12 * y + l11 * a;
+    const double yn = p21 * x + p22 * y + l21 * a + l22 * b;
+    x = xn;
+    y = yn;
+  }
+  return out;
+}
+
+}  // namespace
+
+TimeRecord simulate_ambient(const AmbientSimulation& s) {
+  TimeRecord rec;
+  if (!valid_ambient(s)) return rec;
+  const std::size_t m = s.modes.front().shape.size();
+  NormalSource normal(s.seed);
+  rec.sample_rate_hz = s.sample_rate_hz;
+  rec.time_s.resize(s.samples);
+  for (std::size_t k = 0; k < s.samples; ++k) rec.time_s[k] = static_cast<double>(k) / s.sample_rate_hz;
+  rec.channels.resize(m);
+  for (std::size_t c = 0; c < m; ++c) {
+    rec.channels[c].name = "ch" + std::to_string(c + 1);
+    rec.channels[c].values.assign(s.samples, 0.0);
+  }
+  for (const AmbientMode& mode : s.modes) {
+    const auto q = ambient_mode_series(mode, s, normal);
+    for (std::size_t c = 0; c < m; ++c) {
+      for (std::size_t k = 0; k < s.samples; ++k) rec.channels[c].values[k] += mode.shape[c] * q[k];
+    }
+  }
+  double rms0 = 0.0;
+  for (double v : rec.channels[0].values) rms0 += v * v;
+  rms0 = std::sqrt(rms0 / static_cast<double>(s.samples));
+  for (auto& ch : rec.channels) {
+    double rms = 0.0;
+    for (double v : ch.values) rms += v * v;
+    rms = std::sqrt(rms / static_cast<double>(s.samples));
+    for (const AmbientTone& t : s.tones) {
+      const double a = std::sqrt(2.0) * t.relative_amplitude * rms0;
+      for (std::size_t k = 0; k < s.samples; ++k) ch.values[k] += a * std::sin(kTwoPi * t.frequency_hz * rec.time_s[k]);
+    }
+    for (double& v : ch.values) v += s.noise_relative * rms * normal();
+  }
   return rec;
 }
 

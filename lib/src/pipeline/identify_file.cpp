@@ -1,13 +1,51 @@
 // identify_file: from a path to an identification, choosing the reader and the route.
+#include <algorithm>
+#include <optional>
+#include <span>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "io/file_kind.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
+#include "sdofid/pipeline/ambient.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/io/uff.hpp"
 
 namespace sdofid {
+
+namespace {
+
+constexpr std::pair<Route, const char*> kRouteNames[] = {
+    {Route::kFreeDecay, "free_decay"}, {Route::kFrf, "frf"},         {Route::kSweep, "sweep"},
+    {Route::kImpact, "impact"},        {Route::kAmbient, "ambient"},
+};
+
+// Every channel stationary response (classify_stationarity): the ambient route. A record
+// chosen for a sweep (input/output given) or the FRF route never is.
+bool all_stationary(const TimeRecord& rec, std::span<const std::size_t> channels) {
+  return std::all_of(channels.begin(), channels.end(), [&](std::size_t c) {
+    return classify_stationarity(rec.channels[c].values).stationary;
+  });
+}
+
+}  // namespace
+
+const char* route_name(Route route) noexcept {
+  for (const auto& [r, name] : kRouteNames) {
+    if (r == route) return name;
+  }
+  return "unknown";
+}
+
+std::optional<Route> parse_route(std::string_view name) noexcept {
+  for (const auto& [r, n] : kRouteNames) {
+    if (name == n) return r;
+  }
+  return std::nullopt;
+}
+
 namespace {
 
 Expected<Identification> from_uff(const std::filesystem::path& path, const FileOptions& o) {
@@ -33,13 +71,34 @@ Expected<Identification> from_uff(const std::filesystem::path& path, const FileO
   if (fn.function_type == 1) {
     auto rec = to_time_record(fn, path.string());
     if (!rec) return std::unexpected(rec.error());
-    auto id = identify_free_decay(*rec, 0, o.identify);
+    const std::size_t only[] = {0};
+    const bool ambient = o.kind ? *o.kind == Route::kAmbient : all_stationary(*rec, only);
+    auto id = ambient ? identify_ambient(*rec, only, o.identify) : identify_free_decay(*rec, 0, o.identify);
     if (id) id->channel = "block " + std::to_string(index + 1);
     return id;
   }
   auto frf = to_frf_record(fn, path.string());
   if (!frf) return std::unexpected(frf.error());
   return identify_frf(*frf, o.identify);
+}
+
+// The ambient route, when forced (--kind ambient) or when the record's channels (the chosen
+// column, or all) are stationary and no sweep or FRF is asked for; nullopt: another route.
+std::optional<Expected<Identification>> route_stationary(const TimeRecord& rec, const FileOptions& o,
+                                                         bool sweep_chosen) {
+  const bool forced = o.kind && *o.kind == Route::kAmbient;
+  if (o.kind && !forced) return std::nullopt;
+  if (!forced && (sweep_chosen || o.frf)) return std::nullopt;
+  std::vector<std::size_t> chosen;
+  if (!o.column.empty()) {
+    auto ch = select_channel(rec, o.column);
+    if (!ch) return std::unexpected(ch.error());
+    chosen.push_back(*ch);
+  } else {
+    for (std::size_t c = 0; c < rec.channels.size(); ++c) chosen.push_back(c);
+  }
+  if (!forced && !all_stationary(rec, chosen)) return std::nullopt;
+  return identify_ambient(rec, chosen, o.identify);
 }
 
 }  // namespace
@@ -67,8 +126,10 @@ Expected<Identification> identify_file(const std::filesystem::path& path, const 
   auto rec = to_time_record(std::move(*table), to);
   if (!rec) return std::unexpected(rec.error());
   const std::size_t channels = rec->channels.size();
-  const bool sweep_chosen = !o.input.empty() || !o.output.empty();
-  if (!o.column.empty() || channels == 1 || (!sweep_chosen && !o.frf && channels > 2)) {
+  const bool sweep_chosen = !o.input.empty() || !o.output.empty() || o.kind == Route::kSweep;
+  if (auto id = route_stationary(*rec, o, sweep_chosen)) return std::move(*id);
+  const bool decay_chosen = o.kind == Route::kFreeDecay || o.kind == Route::kImpact;
+  if (decay_chosen || !o.column.empty() || channels == 1 || (!sweep_chosen && !o.frf && channels > 2)) {
     auto ch = select_channel(*rec, o.column);
     if (!ch) return std::unexpected(ch.error());
     return identify_free_decay(*rec, *ch, o.identify);
@@ -91,7 +152,7 @@ Expected<Identification> identify_file(const std::filesystem::path& path, const 
     return make_error(ErrorCode::kInvalidArgument,
                       "a sweep needs two different columns for input and output", path.string());
   }
-  return identify_sweep(*rec, in, out, o.frf, o.identify);
+  return identify_sweep(*rec, in, out, o.frf || o.kind == Route::kFrf, o.identify);
 }
 
 }  // namespace sdofid

@@ -181,4 +181,38 @@ struct SweepSimulation {
 /// Instantaneous frequency f(t) of the sweep input, Hz.
 [[nodiscard]] double sweep_frequency_hz(const SweepSimulation& simulation, double time_s) noexcept;
 
+/// One mode of an ambient record: its response to its own white force, scaled to unit rms
+/// displacement, seen by each channel with the factor shape[c] (the mode shape).
+struct AmbientMode {
+  double natural_frequency_hz = 10.0;
+  double damping_ratio = 0.02;
+  std::vector<double> shape{1.0};
+};
+
+/// A harmonic tone added to every channel (rotating machinery): amplitude relative to the
+/// first channel's response rms.
+struct AmbientTone {
+  double frequency_hz = 0.0;
+  double relative_amplitude = 1.0;
+};
+
+/// A stationary response record: oscillators driven by white noise, sampled exactly (the
+/// state transition exp(A dt) and the covariance P - Phi P Phi^T of the noise it adds, P the
+/// stationary covariance diag(1, w_n^2) of unit-rms displacement), started in the stationary
+/// state, plus white measurement noise of noise_relative times each channel's response rms.
+struct AmbientSimulation {
+  std::vector<AmbientMode> modes{AmbientMode{}};
+  Quantity quantity = Quantity::kDisplacement;  ///< displacement or velocity
+  double sample_rate_hz = 200.0;
+  std::size_t samples = 20000;
+  double noise_relative = 0.01;
+  std::vector<AmbientTone> tones;
+  std::uint64_t seed = 1;
+};
+
+/// The simulated ambient record (channels "ch1", "ch2", ...: as many as the first mode's shape).
+/// Invalid parameters (zeta outside (0, 1), f_n <= 0, acceleration, shapes of different sizes)
+/// give an empty record.
+[[nodiscard]] TimeRecord simulate_ambient(const AmbientSimulation& simulation);
+
 }  // namespace sdofid

@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -191,8 +192,21 @@ struct IdentifyOptions {
 
 namespace sdofid {
 
+/// The routes a record can take (`--kind`): what the record is taken to be.
+enum class Route { kFreeDecay, kFrf, kSweep, kImpact, kAmbient };
+
+/// The route's name as `--kind` and the JSON's `kind` spell it ("free_decay", "frf", "sweep",
+/// "impact", "ambient").
+[[nodiscard]] const char* route_name(Route route) noexcept;
+
+/// The route of a `--kind` name, or nullopt for an unknown one.
+[[nodiscard]] std::optional<Route> parse_route(std::string_view name) noexcept;
+
 /// What to read from a file and how to identify it (the options of `sdof-id FILE`).
 struct FileOptions {
+  /// Force the route (`--kind`); unset: chosen from the record (time records that are
+  /// stationary by classify_stationarity, with no force channel, are ambient).
+  std::optional<Route> kind;
   std::string column;      ///< response column (name or 1-based index); decay or FRF column
   std::string input;       ///< sweep input column (default: the first after time)
   std::string output;      ///< sweep output column (default: the next one)

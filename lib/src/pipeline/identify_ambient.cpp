@@ -1,0 +1,649 @@
+// identify_ambient: stationary response to unmeasured broadband excitation (ambient.hpp).
+//   stationarity test -> whole-record periodogram -> start values (block medians) -> Whittle
+//   fit of the output spectrum (+ harmonic lines left out) -> random decrement (+ block
+//   bootstrap) -> recommendation, agreement, record-length rule -> several channels: FDD.
+#include "sdofid/pipeline/ambient.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <numeric>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "dsp/fft.hpp"
+#include "sdofid/dsp/welch.hpp"
+#include "sdofid/estimators/random_decrement.hpp"
+#include "sdofid/fit/decay_fit.hpp"
+#include "sdofid/fit/psd_fit.hpp"
+
+namespace sdofid {
+namespace {
+
+// --- The stationarity test (classify_stationarity). ---
+// 16 blocks: each holds 1/16 of the record, so a stationary record of the field's length
+// (hundreds of correlation times) has tens of correlation times a block and block rms within
+// about +-20 % of each other, while a decay over the record spreads over a factor e^(alpha/16).
+constexpr std::size_t kStationarityBlocks = 16;
+constexpr std::size_t kMinBlockSamples = 64;
+// A factor 3 between the loudest (or quietest) block's rms and the median block's: a
+// stationary block of 10 correlation times stays within +-50 % (rms std ~ 1/sqrt(2 * 10)
+// at 3 sigma), a decay that ends in noise or an impact goes far beyond.
+constexpr double kStationaryBlockRatio = 3.0;
+// Gaussian response has kurtosis 3, a sine 1.5, a sine with as much power again in Gaussian
+// noise 2.6; impacts and bursts far above 3. The band [2, 6] keeps response with harmonic
+// lines of up to about half its power, and refuses slowly decaying sines and impacts.
+constexpr double kMinStationaryKurtosis = 2.0;
+constexpr double kMaxStationaryKurtosis = 6.0;
+
+// --- Start values and the spectral fit. ---
+// Start values come from medians of blocks of lines (a block's median is ln 2 times the mean
+// of its exponential lines, and unmoved by a harmonic line in it): at most 64 blocks (a
+// block's median of m lines scatters by 1.44 / sqrt(m) of itself: under 15 % from 6000 lines
+// on), narrowed until the half-power band spans at least 4 blocks.
+constexpr std::size_t kStartBlocks = 64;
+constexpr double kMinBlocksInHalfPowerBand = 4.0;
+// Lines above 0.45 fs are left out (anti-alias filters roll off there); below
+// kLowestLines lines (the record's mean and drift) too.
+constexpr double kHighestFraction = 0.45;
+constexpr std::size_t kLowestLines = 3;
+// The fitted band is f_n (1 +- kBandHalfWidths zeta): the bell and enough of its skirts and
+// the floor to resolve the floor; the output spectrum is within 1/(1 + 8^2) = 1.5 % of its
+// floor-free peak-relative level at the band's ends.
+constexpr double kBandHalfWidths = 8.0;
+// A harmonic line: a line whose periodogram exceeds the fitted spectrum by ln(lines / 0.01)
+// (the largest of `lines` exponential variables exceeds that once in 100 records), extended
+// over its neighbours while they exceed 3 times the fit (leakage).
+constexpr double kLineFalseAlarm = 0.01;
+constexpr double kLeakageRatio = 3.0;
+constexpr int kHarmonicRounds = 3;
+
+// --- Random decrement. ---
+// The signature runs for 3 / (zeta w_n): its envelope falls to e^-3 = 5 %.
+constexpr double kSignatureDecayTimes = 3.0;
+// Block bootstrap: blocks at least 4 signatures long (the segments that straddle a block
+// boundary are a small part of it), between 8 and 32 blocks.
+constexpr std::size_t kMinBlockSignatures = 4;
+constexpr std::size_t kMinRdBlocks = 8;
+constexpr std::size_t kMaxRdBlocks = 32;
+constexpr std::uint64_t kBootstrapSeed = 0x5d0f1d;
+
+// --- Honest limits. ---
+// The Whittle estimate of zeta has the asymptotic relative std 1 / sqrt(zeta w_n T) (the
+// Fisher information of the output spectrum, fit/psd_fit.hpp; it is the manifest's
+// asymptotic_zeta_rel_std of the shared stationary cases). Below 30 correlation times the
+// half-power band spans under 30 / pi ~ 10 lines of the periodogram, where its resolution
+// (Fejer-kernel) bias of zeta and the random decrement's few independent blocks make the
+// standard errors optimistic (bench/RESULTS.md, ambient Monte Carlo): suspect. Below 10 the
+// band spans 3 lines: refused.
+constexpr double kSuspectCorrelationTimes = 30.0;
+constexpr double kRefuseCorrelationTimes = 10.0;
+// Estimates that differ by more than 3 combined standard errors disagree.
+constexpr double kDisagreementSigmas = 3.0;
+
+std::string fmt(const char* f, double v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+StationarityTest classify_stationarity(std::span<const double> x) {
+  StationarityTest t;
+  const std::size_t n = x.size(), bl = n / kStationarityBlocks;
+  if (bl < kMinBlockSamples) {
+    t.reason = "too short for the stationarity test";
+    return t;
+  }
+  const double mean = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(n);
+  double m2 = 0.0, m4 = 0.0;
+  std::vector<double> rms(kStationarityBlocks, 0.0);
+  for (std::size_t b = 0; b < kStationarityBlocks; ++b) {
+    double s = 0.0, bm = 0.0;
+    for (std::size_t i = b * bl; i < (b + 1) * bl; ++i) bm += x[i];
+    bm /= static_cast<double>(bl);
+    for (std::size_t i = b * bl; i < (b + 1) * bl; ++i) {
+      const double d = x[i] - mean, e = x[i] - bm;
+      s += e * e;
+      m2 += d * d;
+      m4 += d * d * d * d;
+    }
+    rms[b] = std::sqrt(s / static_cast<double>(bl));
+  }
+  const double used = static_cast<double>(bl * kStationarityBlocks);
+  m2 /= used;
+  m4 /= used;
+  const double med = median_of(rms);
+  if (!(med > 0.0)) {
+    t.reason = "most of the record is constant";
+    return t;
+  }
+  const auto [lo, hi] = std::minmax_element(rms.begin(), rms.end());
+  t.loudest_block_ratio = *hi / med;
+  t.quietest_block_ratio = *lo / med;
+  const std::size_t q = kStationarityBlocks / 4;
+  double first = 0.0, last = 0.0;
+  for (std::size_t b = 0; b < q; ++b) {
+    first += rms[b] * rms[b];
+    last += rms[kStationarityBlocks - 1 - b] * rms[kStationarityBlocks - 1 - b];
+  }
+  t.trend_ratio = first > 0.0 ? std::sqrt(last / first) : kNaN;
+  t.kurtosis = m2 > 0.0 ? m4 / (m2 * m2) : kNaN;
+  if (t.loudest_block_ratio > kStationaryBlockRatio) {
+    t.reason = "its energy is concentrated in part of the record (a decay or an impact)";
+  } else if (t.quietest_block_ratio < 1.0 / kStationaryBlockRatio ||
+             !(t.trend_ratio > 1.0 / kStationaryBlockRatio && t.trend_ratio < kStationaryBlockRatio)) {
+    t.reason = "its level falls or rises over the record (a decay)";
+  } else if (!(t.kurtosis >= kMinStationaryKurtosis && t.kurtosis <= kMaxStationaryKurtosis)) {
+    t.reason = t.kurtosis < kMinStationaryKurtosis
+                   ? "its amplitude is that of a sine, not of random response"
+                   : "its amplitude distribution has heavy tails (impacts or bursts)";
+  } else {
+    t.stationary = true;
+  }
+  return t;
+}
+
+namespace {
+
+struct SpectralStart {
+  double natural_frequency_hz = kNaN;
+  double damping_ratio = kNaN;
+  double peak_level = kNaN;
+  double noise_floor = kNaN;
+};
+
+// The lowest and highest line of the search: given band, or kLowestLines .. 0.45 fs.
+std::pair<std::size_t, std::size_t> search_lines(const PowerSpectrum& p, double fs,
+                                                 const std::optional<Band>& band) {
+  std::size_t lo = kLowestLines;
+  auto hi = static_cast<std::size_t>(kHighestFraction * fs / p.resolution_hz);
+  if (band) {
+    lo = std::max<std::size_t>(1, static_cast<std::size_t>(band->low_hz / p.resolution_hz));
+    hi = static_cast<std::size_t>(band->high_hz / p.resolution_hz);
+  }
+  hi = std::min(hi, p.size() - 1);
+  return {lo, hi};
+}
+
+// Medians of blocks of `width` lines in [lo, hi], scaled to means (/ ln 2), at block centres.
+void block_medians(const PowerSpectrum& p, std::size_t lo, std::size_t hi, std::size_t width,
+                   std::vector<double>& f, std::vector<double>& s) {
+  f.clear();
+  s.clear();
+  for (std::size_t k = lo; k + width <= hi + 1; k += width) {
+    std::vector<double> v(p.psd.begin() + static_cast<std::ptrdiff_t>(k),
+                          p.psd.begin() + static_cast<std::ptrdiff_t>(k + width));
+    f.push_back(p.frequency_hz(k) + 0.5 * static_cast<double>(width - 1) * p.resolution_hz);
+    s.push_back(median_of(std::move(v)) / (width > 1 ? std::numbers::ln2 : 1.0));
+  }
+}
+
+// Half-power crossing of the smoothed spectrum s - floor from block `peak` in direction dir.
+double half_power_crossing(const std::vector<double>& f, const std::vector<double>& s,
+                           std::size_t peak, double floor, int dir) {
+  const double half = 0.5 * (s[peak] - floor);
+  std::size_t i = peak;
+  while (true) {
+    if ((dir < 0 && i == 0) || (dir > 0 && i + 1 >= s.size())) return f[i];
+    const std::size_t j = dir < 0 ? i - 1 : i + 1;
+    // Below half power at j and (noise aside) at the block after it too.
+    const bool next_low = (dir < 0 && j == 0) || (dir > 0 && j + 1 >= s.size()) ||
+                          s[dir < 0 ? j - 1 : j + 1] - floor <= half;
+    if (s[j] - floor <= half && next_low) {
+      const double a = s[i] - floor - half, b = half - (s[j] - floor);
+      return f[i] + (f[j] - f[i]) * a / std::max(a + b, 1e-300);
+    }
+    i = j;
+  }
+}
+
+std::optional<SpectralStart> spectral_start(const PowerSpectrum& p, double fs,
+                                            const std::optional<Band>& band) {
+  const auto [lo, hi] = search_lines(p, fs, band);
+  if (hi <= lo + 16) return std::nullopt;
+  std::size_t width = std::max<std::size_t>(1, (hi - lo) / kStartBlocks);
+  SpectralStart st;
+  std::vector<double> f, s;
+  for (int round = 0; round < 4; ++round) {
+    block_medians(p, lo, hi, width, f, s);
+    if (s.size() < 8) return std::nullopt;
+    const auto peak = static_cast<std::size_t>(std::max_element(s.begin(), s.end()) - s.begin());
+    const double floor = *std::min_element(s.begin(), s.end());
+    const double f1 = half_power_crossing(f, s, peak, floor, -1);
+    const double f2 = half_power_crossing(f, s, peak, floor, +1);
+    st.natural_frequency_hz = f[peak];
+    st.damping_ratio = std::clamp((f2 - f1) / (2.0 * f[peak]), 1e-5, 0.5);
+    st.peak_level = s[peak] - floor;
+    st.noise_floor = std::max(0.5 * floor, 1e-9 * s[peak]);
+    const double blocks_in_band = (f2 - f1) / (static_cast<double>(width) * p.resolution_hz);
+    if (width == 1 || blocks_in_band >= kMinBlocksInHalfPowerBand) break;
+    width = std::max<std::size_t>(
+        1, static_cast<std::size_t>(static_cast<double>(width) * blocks_in_band /
+                                    (2.0 * kMinBlocksInHalfPowerBand)));
+  }
+  if (!(st.peak_level > 0.0)) return std::nullopt;
+  return st;
+}
+
+// One harmonic line left out of the fit.
+struct HarmonicLine {
+  double frequency_hz = 0.0;
+  double ratio = 0.0;  ///< periodogram over the fitted spectrum at its highest line
+};
+
+struct SpectralResult {
+  PsdFitResult fit;
+  std::size_t lo = 0, hi = 0;     ///< fitted lines
+  std::vector<HarmonicLine> harmonics;
+  std::vector<double> f, psd;     ///< the band's lines (harmonics as 0: left out)
+};
+
+// The band's lines, with masked lines set to 0 (fit_output_spectrum skips them).
+void band_lines(const PowerSpectrum& p, std::size_t lo, std::size_t hi,
+                const std::vector<char>& mask, SpectralResult& r) {
+  r.lo = lo;
+  r.hi = hi;
+  r.f.resize(hi - lo + 1);
+  r.psd.resize(hi - lo + 1);
+  for (std::size_t k = lo; k <= hi; ++k) {
+    r.f[k - lo] = p.frequency_hz(k);
+    r.psd[k - lo] = mask[k] ? 0.0 : p.psd[k];
+  }
+}
+
+std::pair<std::size_t, std::size_t> fit_band(const PowerSpectrum& p, double fs, double fn,
+                                             double zeta, const std::optional<Band>& band) {
+  if (band) return search_lines(p, fs, band);
+  const auto [lo0, hi0] = search_lines(p, fs, std::nullopt);
+  const double half = kBandHalfWidths * zeta * fn;
+  auto lo = static_cast<std::size_t>(std::max(0.0, (fn - half) / p.resolution_hz));
+  auto hi = static_cast<std::size_t>((fn + half) / p.resolution_hz) + 1;
+  return {std::max(lo, lo0), std::min(hi, hi0)};
+}
+
+// The best of the three output quantities (p = 0, 1, 2) by deviance.
+Expected<PsdFitResult> fit_best_power(const SpectralResult& r, PsdFitOptions o,
+                                      const IdentifyOptions& io) {
+  o.max_iterations = io.max_iterations;
+  std::optional<PsdFitResult> best;
+  Error last{ErrorCode::kNotIdentifiable, "no spectral fit", {}, 0, 0};
+  for (int power = 0; power <= 2; ++power) {
+    o.numerator_power = power;
+    auto fit = fit_output_spectrum(r.f, r.psd, o);
+    if (!fit) {
+      last = fit.error();
+      continue;
+    }
+    if (!best || fit->deviance < best->deviance) best = *fit;
+  }
+  if (!best) return std::unexpected(last);
+  return *best;
+}
+
+// Lines far above the fit: harmonic lines, masked (with their leakage) in `mask`.
+std::vector<HarmonicLine> find_harmonics(const PowerSpectrum& p, const SpectralResult& r,
+                                         std::vector<char>& mask) {
+  const PsdFitResult& fit = r.fit;
+  const std::size_t n = r.hi - r.lo + 1;
+  const double threshold = std::log(static_cast<double>(n) / kLineFalseAlarm);
+  std::vector<HarmonicLine> found;
+  auto ratio = [&](std::size_t k) {
+    return p.psd[k] / output_spectrum(p.frequency_hz(k), fit.natural_frequency_hz,
+                                      fit.damping_ratio, fit.peak_level, fit.noise_floor,
+                                      fit.numerator_power);
+  };
+  for (std::size_t k = r.lo; k <= r.hi; ++k) {
+    if (mask[k] || ratio(k) <= threshold) continue;
+    // The local maximum of the line, then its extent while its leakage exceeds kLeakageRatio.
+    std::size_t top = k;
+    while (top + 1 <= r.hi && ratio(top + 1) > ratio(top)) ++top;
+    std::size_t a = top, b = top;
+    while (a > r.lo && ratio(a - 1) > kLeakageRatio) --a;
+    while (b < r.hi && ratio(b + 1) > kLeakageRatio) ++b;
+    found.push_back({p.frequency_hz(top), ratio(top)});
+    for (std::size_t j = a; j <= b; ++j) mask[j] = 1;
+    k = b;
+  }
+  return found;
+}
+
+Expected<SpectralResult> spectral_estimate(const PowerSpectrum& p, double fs,
+                                           const IdentifyOptions& io) {
+  const auto start = spectral_start(p, fs, io.band);
+  if (!start) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "no resonance in the response spectrum (too few lines, or flat)");
+  }
+  PsdFitOptions o;
+  o.natural_frequency_hz = start->natural_frequency_hz;
+  o.damping_ratio = start->damping_ratio;
+  o.peak_level = start->peak_level;
+  o.noise_floor = start->noise_floor;
+  o.dof = p.dof;
+  std::vector<char> mask(p.size(), 0);
+  SpectralResult r;
+  double fn = o.natural_frequency_hz, zeta = o.damping_ratio;
+  for (int round = 0; round < kHarmonicRounds + 1; ++round) {
+    const auto [lo, hi] = fit_band(p, fs, fn, zeta, io.band);
+    if (hi <= lo + 8) return make_error(ErrorCode::kNotIdentifiable, "the fitted band is empty");
+    band_lines(p, lo, hi, mask, r);
+    auto fit = fit_best_power(r, o, io);
+    if (!fit) return std::unexpected(fit.error());
+    r.fit = *fit;
+    const bool band_moved = std::abs(fit->damping_ratio / zeta - 1.0) > 0.3 ||
+                            std::abs(fit->natural_frequency_hz - fn) > zeta * fn;
+    fn = fit->natural_frequency_hz;
+    zeta = fit->damping_ratio;
+    o.natural_frequency_hz = fn;
+    o.damping_ratio = zeta;
+    o.peak_level = fit->peak_level;
+    o.noise_floor = std::max(fit->noise_floor, 1e-6 * fit->peak_level);
+    auto lines = find_harmonics(p, r, mask);
+    r.harmonics.insert(r.harmonics.end(), lines.begin(), lines.end());
+    if (lines.empty() && !band_moved) break;
+  }
+  band_lines(p, r.lo, r.hi, mask, r);
+  return r;
+}
+
+// --- Random decrement with a block bootstrap. ---
+
+struct RdResult {
+  Estimate estimate;
+  RandomDecrementSignature signature;
+};
+
+double sample_std(const std::vector<double>& v) {
+  if (v.size() < 2) return kNaN;
+  const double m = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  double s = 0.0;
+  for (double e : v) s += (e - m) * (e - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+Expected<DecayFitResult> fit_signature(const RandomDecrementSignature& s,
+                                       std::span<const double> values, ModeGuess guess,
+                                       bool polish) {
+  // tau = 0 is left out: white measurement noise correlates with itself there only.
+  const std::span<const double> t(s.time_s.data() + 1, s.time_s.size() - 1);
+  DecayFitOptions o;
+  o.initial = guess;
+  o.gauss_newton_only = polish;
+  return fit_free_decay(t, values.subspan(1), o);
+}
+
+// The bootstrap std of f_n and zeta: the std over replicates that resample the blocks.
+std::pair<double, double> bootstrap_std(const RandomDecrementSignature& s, const DecayFitResult& full,
+                                        std::size_t replicates) {
+  std::mt19937_64 rng(kBootstrapSeed);
+  std::vector<double> fn, zeta;
+  std::vector<std::size_t> picks(s.block_count);
+  const ModeGuess from{full.mode.natural_frequency_hz, full.mode.damping_ratio};
+  for (std::size_t r = 0; r < replicates; ++r) {
+    for (auto& b : picks) b = static_cast<std::size_t>(rng() % s.block_count);
+    const auto v = resampled_signature(s, picks);
+    auto fit = fit_signature(s, v, from, true);
+    if (!fit || !fit->converged) continue;
+    fn.push_back(fit->mode.natural_frequency_hz);
+    zeta.push_back(fit->mode.damping_ratio);
+  }
+  if (2 * fn.size() < replicates) return {kNaN, kNaN};
+  return {sample_std(fn), sample_std(zeta)};
+}
+
+Estimate invalid_estimate(const char* method, std::string why) {
+  Estimate e;
+  e.method = method;
+  e.valid = false;
+  e.note = std::move(why);
+  return e;
+}
+
+Estimate random_decrement_estimate(std::span<const double> x, double fs, double fn, double zeta,
+                                   const AmbientOptions& ao) {
+  const double omega = 2.0 * std::numbers::pi * fn;
+  const double len_s = std::max(kSignatureDecayTimes / (zeta * omega), 4.0 / fn);
+  const auto len = static_cast<std::size_t>(std::ceil(len_s * fs)) + 1;
+  const std::size_t blocks = std::min(kMaxRdBlocks, x.size() / (kMinBlockSignatures * len));
+  if (blocks < kMinRdBlocks) {
+    return invalid_estimate("random_decrement",
+                            "the record holds fewer than " +
+                                std::to_string(kMinRdBlocks * kMinBlockSignatures) +
+                                " signatures of 3 / (zeta w_n): no block bootstrap");
+  }
+  RandomDecrementOptions o;
+  o.signature_samples = len;
+  o.blocks = blocks;
+  auto s = random_decrement(x, fs, o);
+  if (!s) return invalid_estimate("random_decrement", s.error().message);
+  auto fit = fit_signature(*s, s->values, {fn, zeta}, false);
+  if (!fit || !fit->converged) {
+    return invalid_estimate("random_decrement", "the signature's free-decay fit did not converge");
+  }
+  Estimate e;
+  e.method = "random_decrement";
+  e.natural_frequency_hz = fit->mode.natural_frequency_hz;
+  e.damping_ratio = fit->mode.damping_ratio;
+  const auto [sf, sz] = bootstrap_std(*s, *fit, ao.bootstrap_replicates);
+  e.natural_frequency_hz_std = sf;
+  e.damping_ratio_std = sz;
+  e.damped_frequency_hz = e.natural_frequency_hz * std::sqrt(std::max(0.0, 1.0 - e.damping_ratio * e.damping_ratio));
+  e.numbers = {{"trigger_level", s->level},
+               {"trigger_level_std", o.level_std},
+               {"triggers", static_cast<double>(s->triggers)},
+               {"blocks", static_cast<double>(blocks)},
+               {"signature_s", s->time_s.back()},
+               {"bootstrap_replicates", static_cast<double>(ao.bootstrap_replicates)}};
+  if (!std::isfinite(sz)) {
+    e.valid = false;
+    e.note = "the block bootstrap failed on most replicates";
+  }
+  e.note = e.valid ? "level-crossing trigger; std by block bootstrap" : e.note;
+  return e;
+}
+
+Estimate spectral_estimate_of(const SpectralResult& r, double duration_s) {
+  const PsdFitResult& f = r.fit;
+  Estimate e;
+  e.method = "whittle_psd";
+  e.natural_frequency_hz = f.natural_frequency_hz;
+  e.natural_frequency_hz_std = f.natural_frequency_hz_std;
+  e.damping_ratio = f.damping_ratio;
+  e.damping_ratio_std = f.damping_ratio_std;
+  e.damped_frequency_hz =
+      f.natural_frequency_hz * std::sqrt(std::max(0.0, 1.0 - f.damping_ratio * f.damping_ratio));
+  const double alpha = f.damping_ratio * 2.0 * std::numbers::pi * f.natural_frequency_hz * duration_s;
+  e.numbers = {{"numerator_power", static_cast<double>(f.numerator_power)},
+               {"peak_level", f.peak_level},
+               {"noise_floor", f.noise_floor},
+               {"lines", static_cast<double>(f.lines)},
+               {"deviance_per_line", f.deviance / std::max<double>(1.0, static_cast<double>(f.lines))},
+               {"correlation_times", alpha},
+               {"half_power_lines", alpha / std::numbers::pi},
+               {"harmonic_lines", static_cast<double>(r.harmonics.size())}};
+  if (!f.converged) e.note = "the Whittle fit stopped before converging: " + f.termination;
+  if (!f.covariance_ok) {
+    e.valid = false;
+    e.note = "the Fisher information is singular: no standard errors";
+  }
+  return e;
+}
+
+// The recommended estimate: the valid one with the smaller damping std.
+std::size_t recommend(const std::vector<Estimate>& es) {
+  std::size_t best = 0;
+  double best_std = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < es.size(); ++i) {
+    if (es[i].valid && std::isfinite(es[i].damping_ratio_std) && es[i].damping_ratio_std < best_std) {
+      best = i;
+      best_std = es[i].damping_ratio_std;
+    }
+  }
+  return best;
+}
+
+bool disagree(const Estimate& a, const Estimate& b, double Estimate::*value, double Estimate::*std_of) {
+  const double s = std::hypot(a.*std_of, b.*std_of);
+  return std::isfinite(s) && std::abs(a.*value - b.*value) > kDisagreementSigmas * s;
+}
+
+void check_agreement(Identification& id) {
+  if (id.estimates.size() < 2 || !id.estimates[0].valid || !id.estimates[1].valid) return;
+  const Estimate &a = id.estimates[0], &b = id.estimates[1];
+  const bool zeta = disagree(a, b, &Estimate::damping_ratio, &Estimate::damping_ratio_std);
+  const bool fn = disagree(a, b, &Estimate::natural_frequency_hz, &Estimate::natural_frequency_hz_std);
+  if (!zeta && !fn) return;
+  id.status = Status::kSuspect;
+  id.warnings.push_back("the spectral and random-decrement estimates disagree by more than " +
+                        fmt("%.0f", kDisagreementSigmas) + " combined standard errors (" +
+                        (zeta ? "zeta " + fmt("%.4g", a.damping_ratio) + " vs " + fmt("%.4g", b.damping_ratio)
+                              : "f_n " + fmt("%.6g", a.natural_frequency_hz) + " vs " +
+                                    fmt("%.6g", b.natural_frequency_hz) + " Hz") +
+                        "): the record may not be stationary response of one mode");
+}
+
+// The record-length rule (kSuspectCorrelationTimes, kRefuseCorrelationTimes).
+Expected<void> check_length(Identification& id, double fn, double zeta, double duration_s) {
+  const double rate = zeta * 2.0 * std::numbers::pi * fn;
+  const double alpha = rate * duration_s;
+  const std::string need = fmt("%.3g s", kSuspectCorrelationTimes / rate);
+  const std::string holds = "the record (" + fmt("%.3g s", duration_s) + ") holds " +
+                            fmt("%.3g", alpha) + " correlation times 1 / (zeta w_n) at zeta " +
+                            fmt("%.3g", zeta) + ", f_n " + fmt("%.4g Hz", fn);
+  if (alpha < kRefuseCorrelationTimes) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      holds + "; ambient damping needs at least " +
+                          fmt("%.0f", kSuspectCorrelationTimes) + ": a record of " + need +
+                          " or more would do");
+  }
+  if (alpha < kSuspectCorrelationTimes) {
+    id.status = Status::kSuspect;
+    id.warnings.push_back(holds + ", fewer than the " + fmt("%.0f", kSuspectCorrelationTimes) +
+                          " its estimators need for honest standard errors (the periodogram's "
+                          "resolution biases zeta): a record of " + need + " or more would do");
+  }
+  return {};
+}
+
+void add_harmonic_warnings(Identification& id, const SpectralResult& r) {
+  for (const auto& h : r.harmonics) {
+    id.warnings.push_back("harmonic line at " + fmt("%.6g Hz", h.frequency_hz) + " (" +
+                          fmt("%.3g", h.ratio) +
+                          " times the structural spectrum) left out of the spectral fit");
+  }
+}
+
+// x with the harmonic lines' bins zeroed (for the random decrement), or x itself.
+std::vector<double> without_harmonics(std::span<const double> x, const PowerSpectrum& p,
+                                      const SpectralResult& r) {
+  std::vector<double> out(x.begin(), x.end());
+  if (r.harmonics.empty()) return out;
+  auto spec = record_spectrum(x);
+  const std::size_t n = p.samples;
+  for (std::size_t k = r.lo; k <= r.hi; ++k) {
+    if (r.psd[k - r.lo] == 0.0) spec[k] = 0.0;
+  }
+  detail::RealFft fft(n);
+  std::copy(spec.begin(), spec.end(), fft.spectrum());
+  fft.backward();
+  out.assign(fft.real(), fft.real() + n);
+  for (double& v : out) v /= static_cast<double>(n);
+  return out;
+}
+
+void keep_curves(Identification& id, const SpectralResult& r) {
+  const PsdFitResult& f = r.fit;
+  id.curves.x = r.f;
+  id.curves.data = r.psd;
+  id.curves.fit.resize(r.f.size());
+  for (std::size_t k = 0; k < r.f.size(); ++k) {
+    id.curves.fit[k] = output_spectrum(r.f[k], f.natural_frequency_hz, f.damping_ratio,
+                                       f.peak_level, f.noise_floor, f.numerator_power);
+  }
+}
+
+ModeEstimate mode_of(const Estimate& e) {
+  ModeEstimate m;
+  m.natural_frequency_hz = e.natural_frequency_hz;
+  m.natural_frequency_hz_std = e.natural_frequency_hz_std;
+  m.damping_ratio = e.damping_ratio;
+  m.damping_ratio_std = e.damping_ratio_std;
+  return m;
+}
+
+Expected<Identification> identify_one_channel(const TimeRecord& rec, std::size_t ch,
+                                              const IdentifyOptions& io, const AmbientOptions& ao) {
+  const std::vector<double>& x = rec.channels[ch].values;
+  const double fs = rec.sample_rate_hz;
+  const PowerSpectrum p = periodogram(x, fs);
+  if (p.size() < 64) {
+    return make_error(ErrorCode::kNotIdentifiable, "too few samples for an ambient record",
+                      rec.source);
+  }
+  auto sr = spectral_estimate(p, fs, io);
+  if (!sr) return make_error(sr.error().code, sr.error().message, rec.source);
+  const double duration = static_cast<double>(p.samples) / fs;
+  Identification id;
+  id.kind = "ambient";
+  id.source = rec.source;
+  id.channel = rec.channels[ch].name;
+  id.sample_rate_hz = fs;
+  id.samples = x.size();
+  id.samples_used = p.samples;
+  id.window_start_s = rec.time_s.front();
+  id.window_end_s = rec.time_s.front() + duration;
+  id.band = Band{sr->f.front(), sr->f.back()};
+  id.estimates.push_back(spectral_estimate_of(*sr, duration));
+  if (auto ok = check_length(id, sr->fit.natural_frequency_hz, sr->fit.damping_ratio, duration); !ok) {
+    return make_error(ok.error().code, ok.error().message, rec.source);
+  }
+  const auto clean = without_harmonics(x, p, *sr);
+  id.estimates.push_back(random_decrement_estimate(clean, fs, sr->fit.natural_frequency_hz,
+                                                   sr->fit.damping_ratio, ao));
+  add_harmonic_warnings(id, *sr);
+  check_agreement(id);
+  id.recommended = id.estimates[recommend(id.estimates)];
+  id.modes.push_back(mode_of(id.recommended));
+  id.fit.converged = sr->fit.converged;
+  id.fit.termination = sr->fit.termination;
+  id.fit.iterations = sr->fit.iterations;
+  id.fit.residuals = sr->fit.lines;
+  id.fit.parameters = 4;
+  if (io.keep_curves) keep_curves(id, *sr);
+  return id;
+}
+
+}  // namespace
+
+Expected<Identification> identify_ambient(const TimeRecord& record,
+                                          std::span<const std::size_t> channels,
+                                          const IdentifyOptions& options,
+                                          const AmbientOptions& ambient) {
+  if (channels.empty()) {
+    return make_error(ErrorCode::kInvalidArgument, "no channel to identify", record.source);
+  }
+  for (std::size_t c : channels) {
+    if (c >= record.channels.size()) {
+      return make_error(ErrorCode::kInvalidArgument, "no such channel", record.source);
+    }
+  }
+  if (!(record.sample_rate_hz > 0.0) || record.size() < 2) {
+    return make_error(ErrorCode::kMalformedInput, "no sample rate", record.source);
+  }
+  return identify_one_channel(record, channels.front(), options, ambient);
+}
+
+}  // namespace sdofid
