@@ -1,28 +1,32 @@
 #!/usr/bin/env bash
 # Reproduces bench/RESULTS.md and the SVG plots under bench/:
 #
-#   bench/run_all.sh BUILD_DIR [--large] [--reps M] [--only-accuracy | --only-speed]
+#   bench/run_all.sh BUILD_DIR [--large] [--reps M] [--only-accuracy | --only-speed |
+#                              --only-throughput]
 #
 # BUILD_DIR is a CMake build of this repository with SDOFID_BUILD_BENCH=ON (the default), e.g.
 #   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && bench/run_all.sh build --large
 # --large adds the 2*10^7-sample (440 MB) files to the speed run (needs about 1 GB in $TMPDIR).
 # The accuracy run uses both cores for minutes; the speed run wants an otherwise idle machine.
+# The throughput run (bench/throughput.py: CLI batch, identify_many, Dask) needs the build made
+# with -DSDOFID_BUILD_PYTHON=ON and Debian's python3-dask python3-distributed python3-scipy.
 # BUILD_JOBS (default 1) is the parallelism of the build step.
 set -euo pipefail
 
 command_line="bench/run_all.sh $*"
 here="$(cd "$(dirname "$0")" && pwd)"
 repo="$(cd "$here/.." && pwd)"
-[[ $# -ge 1 ]] || { echo "usage: $0 BUILD_DIR [--large] [--reps M] [--only-accuracy|--only-speed]" >&2; exit 2; }
+[[ $# -ge 1 ]] || { echo "usage: $0 BUILD_DIR [--large] [--reps M] [--only-accuracy|--only-speed|--only-throughput]" >&2; exit 2; }
 build="$(cd "$1" && pwd)"
 shift
-large=() reps=() do_acc=1 do_speed=1
+large=() reps=() do_acc=1 do_speed=1 do_tp=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --large) large=(--large) ;;
     --reps) reps=(--reps "$2"); shift ;;
-    --only-accuracy) do_speed=0 ;;
-    --only-speed) do_acc=0 ;;
+    --only-accuracy) do_speed=0 do_tp=0 ;;
+    --only-speed) do_acc=0 do_tp=0 ;;
+    --only-throughput) do_acc=0 do_speed=0 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -31,7 +35,9 @@ done
 # The commit, and whether the tree differs from it, before the benchmarks rewrite their outputs.
 commit="$(git -C "$repo" rev-parse --short HEAD 2>/dev/null || echo unknown)"
 dirty="$(git -C "$repo" status --porcelain 2>/dev/null | grep -q . && echo ' (with uncommitted changes)' || true)"
-cmake --build "$build" -j"${BUILD_JOBS:-1}" --target sdof-id bench_accuracy bench_speed
+targets=(sdof-id bench_accuracy bench_speed)
+[[ $do_tp == 1 ]] && targets+=(sdofid_python)
+cmake --build "$build" -j"${BUILD_JOBS:-1}" --target "${targets[@]}"
 out="$build/bench/results"
 mkdir -p "$out"
 
@@ -42,6 +48,9 @@ fi
 if [[ $do_speed == 1 ]]; then
   "$build/bench/bench_speed" --sdof-id "$build/sdof-id" "${large[@]}" --markdown "$out/speed.md" \
     --svg-dir "$here"
+fi
+if [[ $do_tp == 1 ]]; then
+  /usr/bin/python3 "$here/throughput.py" "$build" --markdown "$out/throughput.md"
 fi
 
 # Assemble RESULTS.md from the sections: each one rerun now is stamped with when, where and from
@@ -72,7 +81,7 @@ section() {  # section NAME HEADING RERUN
 {
   echo "# sdofid benchmarks"
   echo
-  echo "Written by \`bench/run_all.sh\` (bench/accuracy.cpp, bench/speed.cpp); do not edit by hand."
+  echo "Written by \`bench/run_all.sh\` (bench/accuracy.cpp, bench/speed.cpp, bench/throughput.py); do not edit by hand."
   echo
   echo "- Last command: \`${command_line}\`, ${now}; each section below says when it was run."
   echo "- Machine (last command): ${cpu:-unknown CPU}, $(nproc) cores, ${mem}, $(uname -sr)"
@@ -82,6 +91,8 @@ section() {  # section NAME HEADING RERUN
   section accuracy "## Accuracy" "$do_acc"
   echo
   section speed "## Speed and memory" "$do_speed"
+  echo
+  section throughput "## Batch throughput (Python, Dask)" "$do_tp"
 } > "$out/RESULTS.md"
 mv "$out/RESULTS.md" "$here/RESULTS.md"
 echo "wrote $here/RESULTS.md"
