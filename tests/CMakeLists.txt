@@ -32,3 +32,19 @@ if(SYSTEM_PYTHON3)
            COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.py $<TARGET_FILE:sdof-id> check)
   set_tests_properties(golden_outputs PROPERTIES TIMEOUT 900)
 endif()
+
+# Quiet: nothing on stderr but sdof-id's own lines (no Ceres/glog output) on every golden record.
+if(SYSTEM_PYTHON3)
+  add_test(NAME cli_quiet_stderr
+           COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli/quiet_stderr.py $<TARGET_FILE:sdof-id>)
+  set_tests_properties(cli_quiet_stderr PROPERTIES TIMEOUT 900)
+endif()
+
+# Function size limits for lib/ and tools/ (pmccabe; the limits and why: tests/complexity/check.py).
+find_program(PMCCABE pmccabe)
+if(SYSTEM_PYTHON3 AND PMCCABE)
+  add_test(NAME complexity_limits COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/complexity/check.py)
+elseif(SYSTEM_PYTHON3)
+  add_test(NAME complexity_limits COMMAND ${CMAKE_COMMAND} -E echo "pmccabe not found: install it (README set-up command)")
+  set_tests_properties(complexity_limits PROPERTIES WILL_FAIL ON)
+endif()

@@ -1,9 +1,25 @@
 #include "fit/ceres_support.hpp"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 namespace sdofid::detail {
+
+void quiet_solver_logging() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (!google::IsGoogleLoggingInitialized()) FLAGS_minloglevel = google::GLOG_FATAL;
+  });
+}
+
+void solve(const ceres::Solver::Options& options, ceres::Problem& problem,
+           ceres::Solver::Summary& summary) {
+  quiet_solver_logging();
+  ceres::Solve(options, &problem, &summary);
+}
 
 bool covariance_is_computable(ceres::Problem& problem, const ceres::Solver::Summary& summary) {
   if (summary.termination_type == ceres::FAILURE) return false;
@@ -22,6 +38,7 @@ bool covariance_is_computable(ceres::Problem& problem, const ceres::Solver::Summ
 bool compute_covariance(ceres::Covariance& covariance,
                         const std::vector<std::pair<const double*, const double*>>& blocks,
                         ceres::Problem& problem, const ceres::Solver::Summary& summary) {
+  quiet_solver_logging();
   return covariance_is_computable(problem, summary) && covariance.Compute(blocks, &problem);
 }
 

@@ -11,6 +11,7 @@
 #include <system_error>
 #include <thread>
 
+#include "fit/ceres_support.hpp"
 #include "sdofid/model/oscillator.hpp"
 
 namespace sdofid {
@@ -492,7 +493,7 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
     so.logging_type = ceres::SILENT;
     so.minimizer_progress_to_stdout = false;
     ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
+    detail::solve(so, problem, summary);
 
     r.converged = summary.termination_type == ceres::CONVERGENCE;
     r.termination = summary.message;
@@ -536,6 +537,7 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
       co.null_space_rank = -1;  // pseudo-inverse: a nuisance direction that is not identified
       ceres::Covariance covariance(co);
       std::vector<std::pair<const double*, const double*>> blocks{{p_hat.data(), p_hat.data()}};
+      detail::quiet_solver_logging();  // no "near singular" line on stderr
       if (covariance.Compute(blocks, &compressed)) {
         covariance.GetCovarianceBlock(p_hat.data(), p_hat.data(), cov.data());
         r.covariance_ok = true;

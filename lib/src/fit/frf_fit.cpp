@@ -427,7 +427,7 @@ Expected<FrfFitResult> fit_frf(std::span<const double> frequency_hz,
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  detail::solve(so, problem, summary);
 
   FrfFitResult r;
   r.model = d.model;

@@ -736,7 +736,7 @@ Expected<SweepFitResult> fit_sweep(std::span<const double> input, std::span<cons
   so.logging_type = ceres::SILENT;
   so.num_threads = 1;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  detail::solve(so, problem, summary);
 
   SweepFitResult r;
   const Params best = cost->full(x.data());
