@@ -83,6 +83,17 @@ bool write_output(const fs::path& path, const std::string& content, const char* 
   return true;
 }
 
+// --kind (a route name of sdofid::parse_route; another is a usage error, CLI11's check) and
+// --frf.
+void add_route_options(CLI::App& app, sdofid::FileOptions& fo) {
+  app.add_option_function<std::string>(
+         "--kind", [&fo](const std::string& name) { fo.kind = sdofid::parse_route(name); },
+         "force the route: free_decay, frf, sweep, impact, ambient (default: chosen from the "
+         "record)")
+      ->check(CLI::IsMember({"free_decay", "frf", "sweep", "impact", "ambient"}));
+  app.add_flag("--frf", fo.frf, "identify in the frequency domain (FRF tables, sweeps)");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -111,11 +122,7 @@ int main(int argc, char** argv) try {
   app.add_option("--band", band, "analyse only F1:F2 Hz (choose one mode)");
   app.add_option("--mass", mass, "known mass in kg: also report stiffness k and damping c")
       ->check(CLI::PositiveNumber);
-  std::string kind;
-  app.add_option("--kind", kind,
-                 "force the route: free_decay, frf, sweep, impact, ambient (default: chosen "
-                 "from the record)");
-  app.add_flag("--frf", fo.frf, "identify in the frequency domain (FRF tables, sweeps)");
+  add_route_options(app, fo);
   app.add_option("--model", model,
                  "FRF shape: receptance, mobility, accelerance, base-relative, transmissibility, "
                  "eccentric-mass, transmitted-force, seismometer, accelerometer")
@@ -156,10 +163,6 @@ int main(int argc, char** argv) try {
     fo.identify.band = parse_band(band);
     if (!fo.identify.band)
       return usage_error("--band wants F1:F2 in Hz with 0 <= F1 < F2, got '" + band + "'");
-  }
-  if (!kind.empty()) {
-    fo.kind = sdofid::parse_route(kind);
-    if (!fo.kind) return usage_error("unknown --kind '" + kind + "' (see sdof-id --help)");
   }
   const auto m = sdofid::parse_frf_model(model);
   if (!m) return usage_error("unknown --model '" + model + "' (see sdof-id --help)");

@@ -16,6 +16,8 @@ namespace {
 // Taylor series (to (u - 1)^4: error under 1e-11), where the direct form loses digits.
 constexpr double kSeriesBelow = 1e-2;
 
+bool usable_line(double f, double p) { return p > 0.0 && std::isfinite(p) && f > 0.0; }
+
 double deviance_ratio(double u) {
   const double e = u - 1.0;
   if (std::abs(e) < kSeriesBelow) {
@@ -104,7 +106,7 @@ bool whittle_covariance(std::span<const double> f, std::span<const double> psd, 
                         const PsdFitOptions& o, bool floor_fixed, PsdFitResult& r) {
   ceres::Problem problem;
   for (std::size_t k = 0; k < f.size(); ++k) {
-    if (!(psd[k] > 0.0) || !std::isfinite(psd[k])) continue;
+    if (!usable_line(f[k], psd[k])) continue;
     problem.AddResidualBlock(new LineInformation(f[k], o.dof, o.numerator_power), nullptr,
                              &q.ln_fn, &q.ln_zeta, &q.ln_a, &q.ln_n0);
   }
@@ -129,6 +131,32 @@ bool whittle_covariance(std::span<const double> f, std::span<const double> psd, 
   return true;
 }
 
+Expected<void> check_options(std::span<const double> f, std::span<const double> psd,
+                             const PsdFitOptions& o) {
+  if (f.size() != psd.size()) {
+    return make_error(ErrorCode::kInvalidArgument, "frequencies and PSD differ in length");
+  }
+  const bool positive = o.natural_frequency_hz > 0.0 && o.damping_ratio > 0.0 &&
+                        o.peak_level > 0.0 && o.noise_floor > 0.0 && o.dof > 0.0;
+  if (!positive || o.numerator_power < 0 || o.numerator_power > 2) {
+    return make_error(ErrorCode::kInvalidArgument, "PSD fit: start values must be positive");
+  }
+  return {};
+}
+
+// (nu / 2) sum (N0 / S_k)^2: the Fisher information of ln N0 alone.
+double floor_information(std::span<const double> f, std::span<const double> psd,
+                         const PsdFitResult& r, const PsdFitOptions& o) {
+  double info = 0.0;
+  for (std::size_t k = 0; k < psd.size(); ++k) {
+    if (!usable_line(f[k], psd[k])) continue;
+    const LogSpectrum l = log_spectrum(f[k], r.natural_frequency_hz, r.damping_ratio,
+                                       r.peak_level, r.noise_floor, o.numerator_power);
+    info += 0.5 * o.dof * l.grad[3] * l.grad[3];
+  }
+  return info;
+}
+
 }  // namespace
 
 double output_spectrum(double frequency_hz, double natural_frequency_hz, double damping_ratio,
@@ -141,19 +169,13 @@ double output_spectrum(double frequency_hz, double natural_frequency_hz, double 
 Expected<PsdFitResult> fit_output_spectrum(std::span<const double> frequency_hz,
                                            std::span<const double> psd,
                                            const PsdFitOptions& o) {
-  if (frequency_hz.size() != psd.size()) {
-    return make_error(ErrorCode::kInvalidArgument, "frequencies and PSD differ in length");
-  }
-  if (!(o.natural_frequency_hz > 0.0) || !(o.damping_ratio > 0.0) || !(o.peak_level > 0.0) ||
-      !(o.noise_floor > 0.0) || o.numerator_power < 0 || o.numerator_power > 2 || !(o.dof > 0.0)) {
-    return make_error(ErrorCode::kInvalidArgument, "PSD fit: start values must be positive");
-  }
+  if (auto bad = check_options(frequency_hz, psd, o); !bad) return std::unexpected(bad.error());
   Params q{std::log(o.natural_frequency_hz), std::log(o.damping_ratio), std::log(o.peak_level),
            std::log(std::max(o.noise_floor, o.peak_level * o.min_relative_floor))};
   ceres::Problem problem;
   std::size_t lines = 0;
   for (std::size_t k = 0; k < psd.size(); ++k) {
-    if (!(psd[k] > 0.0) || !std::isfinite(psd[k]) || !(frequency_hz[k] > 0.0)) continue;
+    if (!usable_line(frequency_hz[k], psd[k])) continue;
     problem.AddResidualBlock(new LineDeviance(frequency_hz[k], psd[k], o.dof, o.numerator_power),
                              nullptr, &q.ln_fn, &q.ln_zeta, &q.ln_a, &q.ln_n0);
     ++lines;
@@ -178,7 +200,7 @@ Expected<PsdFitResult> fit_output_spectrum(std::span<const double> frequency_hz,
   so.function_tolerance = 1e-12;
   so.parameter_tolerance = 1e-12;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  detail::solve(so, problem, summary);
 
   PsdFitResult r;
   r.lines = lines;
@@ -191,17 +213,10 @@ Expected<PsdFitResult> fit_output_spectrum(std::span<const double> frequency_hz,
   r.converged = summary.termination_type == ceres::CONVERGENCE;
   r.termination = summary.message;
   r.iterations = static_cast<int>(summary.iterations.size());
-  // The floor is unresolved when the Fisher information of ln N0 alone, (nu / 2) sum
-  // (N0 / S)^2, is under 1 (its ln has a std above 1 even were the rest known) or it sits at
-  // its bound: it is then held fixed for the covariance, as a known quantity.
-  double floor_information = 0.0;
-  for (std::size_t k = 0; k < psd.size(); ++k) {
-    if (!(psd[k] > 0.0) || !std::isfinite(psd[k]) || !(frequency_hz[k] > 0.0)) continue;
-    const LogSpectrum l = log_spectrum(frequency_hz[k], r.natural_frequency_hz, r.damping_ratio,
-                                       r.peak_level, r.noise_floor, o.numerator_power);
-    floor_information += 0.5 * o.dof * l.grad[3] * l.grad[3];
-  }
-  r.floor_at_bound = q.ln_n0 < ln_floor_min + 0.01 || floor_information < 1.0;
+  // The floor is unresolved when the Fisher information of ln N0 alone is under 1 (its ln
+  // has a std above 1 even were the rest known) or it sits at its bound: it is then held fixed
+  // for the covariance, as a known quantity.
+  r.floor_at_bound = q.ln_n0 < ln_floor_min + 0.01 || floor_information(frequency_hz, psd, r, o) < 1.0;
   r.natural_frequency_hz_std = std::numeric_limits<double>::quiet_NaN();
   r.damping_ratio_std = r.natural_frequency_hz_std;
   if (summary.IsSolutionUsable()) {

@@ -103,6 +103,50 @@ std::optional<Expected<Identification>> route_stationary(const TimeRecord& rec, 
 
 }  // namespace
 
+namespace {
+
+// Input/output record: input defaults to the first channel, output to the next.
+Expected<Identification> from_sweep(const TimeRecord& rec, const FileOptions& o,
+                                    const std::filesystem::path& path) {
+  const std::size_t channels = rec.channels.size();
+  std::size_t in = 0, out = 1;
+  if (!o.input.empty()) {
+    auto c = select_channel(rec, o.input);
+    if (!c) return std::unexpected(c.error());
+    in = *c;
+  }
+  if (!o.output.empty()) {
+    auto c = select_channel(rec, o.output);
+    if (!c) return std::unexpected(c.error());
+    out = *c;
+  } else {
+    out = in + 1 < channels ? in + 1 : 0;
+  }
+  if (in == out || in >= channels || out >= channels) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "a sweep needs two different columns for input and output", path.string());
+  }
+  return identify_sweep(rec, in, out, o.frf || o.kind == Route::kFrf, o.identify);
+}
+
+// A time record: ambient, free decay or sweep.
+Expected<Identification> from_time_record(const TimeRecord& rec, const FileOptions& o,
+                                          const std::filesystem::path& path) {
+  const std::size_t channels = rec.channels.size();
+  const bool sweep_chosen = !o.input.empty() || !o.output.empty() || o.kind == Route::kSweep;
+  if (auto id = route_stationary(rec, o, sweep_chosen)) return std::move(*id);
+  const bool decay_chosen = o.kind == Route::kFreeDecay || o.kind == Route::kImpact;
+  if (decay_chosen || !o.column.empty() || channels == 1 ||
+      (!sweep_chosen && !o.frf && channels > 2)) {
+    auto ch = select_channel(rec, o.column);
+    if (!ch) return std::unexpected(ch.error());
+    return identify_free_decay(rec, *ch, o.identify);
+  }
+  return from_sweep(rec, o, path);
+}
+
+}  // namespace
+
 Expected<Identification> identify_file(const std::filesystem::path& path, const FileOptions& o) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
@@ -125,34 +169,7 @@ Expected<Identification> identify_file(const std::filesystem::path& path, const 
   to.sample_rate_hz = o.sample_rate_hz;
   auto rec = to_time_record(std::move(*table), to);
   if (!rec) return std::unexpected(rec.error());
-  const std::size_t channels = rec->channels.size();
-  const bool sweep_chosen = !o.input.empty() || !o.output.empty() || o.kind == Route::kSweep;
-  if (auto id = route_stationary(*rec, o, sweep_chosen)) return std::move(*id);
-  const bool decay_chosen = o.kind == Route::kFreeDecay || o.kind == Route::kImpact;
-  if (decay_chosen || !o.column.empty() || channels == 1 || (!sweep_chosen && !o.frf && channels > 2)) {
-    auto ch = select_channel(*rec, o.column);
-    if (!ch) return std::unexpected(ch.error());
-    return identify_free_decay(*rec, *ch, o.identify);
-  }
-  // Input/output record: input defaults to the first channel, output to the next.
-  std::size_t in = 0, out = 1;
-  if (!o.input.empty()) {
-    auto c = select_channel(*rec, o.input);
-    if (!c) return std::unexpected(c.error());
-    in = *c;
-  }
-  if (!o.output.empty()) {
-    auto c = select_channel(*rec, o.output);
-    if (!c) return std::unexpected(c.error());
-    out = *c;
-  } else {
-    out = in + 1 < channels ? in + 1 : 0;
-  }
-  if (in == out || in >= channels || out >= channels) {
-    return make_error(ErrorCode::kInvalidArgument,
-                      "a sweep needs two different columns for input and output", path.string());
-  }
-  return identify_sweep(*rec, in, out, o.frf || o.kind == Route::kFrf, o.identify);
+  return from_time_record(*rec, o, path);
 }
 
 }  // namespace sdofid
