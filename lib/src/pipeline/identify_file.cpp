@@ -98,6 +98,12 @@ std::optional<Expected<Identification>> route_stationary(const TimeRecord& rec, 
     for (std::size_t c = 0; c < rec.channels.size(); ++c) chosen.push_back(c);
   }
   if (!forced && !all_stationary(rec, chosen)) return std::nullopt;
+  // Chosen from the record: only where the free-decay route finds no decay (a decay that ends
+  // early in a long, noisy record also passes the stationarity test).
+  if (!forced && chosen.size() == 1) {
+    auto decay = identify_free_decay(rec, chosen.front(), o.identify);
+    if (decay || decay.error().code != ErrorCode::kNotIdentifiable) return decay;
+  }
   return identify_ambient(rec, chosen, o.identify);
 }
 
