@@ -16,6 +16,7 @@ set(SDOFID_SOURCES
   src/fit/sweep.cpp
   src/io/csv.cpp
   src/io/frf.cpp
+  src/io/frf_quantity.cpp
   src/io/uff.cpp
   src/model/crlb.cpp
   src/model/oscillator.cpp
@@ -27,7 +28,8 @@ set(SDOFID_SOURCES
   src/pipeline/identify_decay.cpp
   src/pipeline/identify_file.cpp
   src/pipeline/identify_frf.cpp
-  src/pipeline/identify_sweep.cpp)
+  src/pipeline/identify_sweep.cpp
+  src/pipeline/model_choice.cpp)
 list(TRANSFORM SDOFID_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(SDOFID_PRIVATE_HEADERS
   src/dsp/fft.hpp
@@ -35,7 +37,8 @@ set(SDOFID_PRIVATE_HEADERS
   src/fit/ceres_support.hpp
   src/fit/fit_quality.hpp
   src/io/file_kind.hpp
-  src/output/format.hpp)
+  src/output/format.hpp
+  src/pipeline/frf_route.hpp)
 list(TRANSFORM SDOFID_PRIVATE_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 # The public C++ headers (installed under include/sdofid/<stage>/); sdofid/sdofid.hpp forwards
 # every one of them.
@@ -52,6 +55,7 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/fit/sweep.hpp
   sdofid/io/csv.hpp
   sdofid/io/frf.hpp
+  sdofid/io/frf_quantity.hpp
   sdofid/io/uff.hpp
   sdofid/model/crlb.hpp
   sdofid/model/oscillator.hpp

@@ -94,21 +94,25 @@ RealArray real_array(const py::object& o, const char* name) {
 
 // The keyword options shared by every function.
 sdofid::IdentifyOptions identify_options(const py::object& band, std::optional<double> mass_kg,
-                                         const std::string& model, std::optional<bool> remove_drift,
-                                         int max_iterations, bool keep_curves) {
+                                         const std::optional<std::string>& model,
+                                         std::optional<bool> remove_drift, int max_iterations,
+                                         bool keep_curves) {
   sdofid::IdentifyOptions o;
   if (!band.is_none()) {
     const auto b = band.cast<std::pair<double, double>>();
     o.band = sdofid::Band{b.first, b.second};
   }
   o.mass_kg = mass_kg;
-  const auto m = sdofid::parse_frf_model(model);
-  if (!m) {
-    throw py::value_error("unknown model '" + model +
-                          "' (receptance, mobility, accelerance, base-relative, transmissibility, "
-                          "eccentric-mass, transmitted-force, seismometer, accelerometer)");
+  if (model) {  // None: the shape the file states, else the one of least BIC
+    const auto m = sdofid::parse_frf_model(*model);
+    if (!m) {
+      throw py::value_error("unknown model '" + *model +
+                            "' (receptance, mobility, accelerance, base-relative, "
+                            "transmissibility, eccentric-mass, transmitted-force, seismometer, "
+                            "accelerometer)");
+    }
+    o.model = *m;
   }
-  o.model = *m;
   o.remove_drift = remove_drift;
   if (max_iterations < 1) throw py::value_error("max_iterations must be >= 1");
   o.max_iterations = max_iterations;
@@ -127,14 +131,14 @@ py::object tuple_or_none(const std::optional<sdofid::Band>& b) {
 
 // Shared keyword arguments, in order.
 #define SDOFID_COMMON_ARGS                                                                        \
-  py::arg("band") = py::none(), py::arg("mass_kg") = py::none(), py::arg("model") = "receptance", \
+  py::arg("band") = py::none(), py::arg("mass_kg") = py::none(), py::arg("model") = py::none(), \
   py::arg("remove_drift") = py::none(), py::arg("max_iterations") = 100,                          \
   py::arg("keep_curves") = false
 
 sdofid::Identification identify_decay(const py::object& samples, std::optional<double> fs,
                                       const py::object& time_s, const std::string& name,
                                       const py::object& band, std::optional<double> mass_kg,
-                                      const std::string& model, std::optional<bool> remove_drift,
+                                      const std::optional<std::string>& model, std::optional<bool> remove_drift,
                                       int max_iterations, bool keep_curves) {
   sdofid::DecayDataOptions o;
   o.identify = identify_options(band, mass_kg, model, remove_drift, max_iterations, keep_curves);
@@ -155,7 +159,7 @@ sdofid::Identification identify_decay(const py::object& samples, std::optional<d
 sdofid::Identification identify_frf(const py::object& frequency_hz, const py::object& response,
                                     const py::object& coherence, bool magnitude_only,
                                     const std::string& name, const py::object& band,
-                                    std::optional<double> mass_kg, const std::string& model,
+                                    std::optional<double> mass_kg, const std::optional<std::string>& model,
                                     std::optional<bool> remove_drift, int max_iterations,
                                     bool keep_curves) {
   sdofid::FrfDataOptions o;
@@ -185,7 +189,7 @@ sdofid::Identification identify_frf(const py::object& frequency_hz, const py::ob
 sdofid::Identification identify_sweep(const py::object& input, const py::object& output,
                                       std::optional<double> fs, const py::object& time_s,
                                       bool frequency_domain, const py::object& band,
-                                      std::optional<double> mass_kg, const std::string& model,
+                                      std::optional<double> mass_kg, const std::optional<std::string>& model,
                                       std::optional<bool> remove_drift, int max_iterations,
                                       bool keep_curves) {
   sdofid::SweepDataOptions o;
@@ -210,7 +214,7 @@ sdofid::Identification identify_file(
     const std::filesystem::path& path, const std::optional<std::string>& column,
     const std::optional<std::string>& input, const std::optional<std::string>& output,
     std::optional<double> sample_rate_hz, bool frf, std::optional<std::size_t> block,
-    const py::object& band, std::optional<double> mass_kg, const std::string& model,
+    const py::object& band, std::optional<double> mass_kg, const std::optional<std::string>& model,
     std::optional<bool> remove_drift, int max_iterations, bool keep_curves) {
   sdofid::FileOptions o;
   o.identify = identify_options(band, mass_kg, model, remove_drift, max_iterations, keep_curves);
@@ -313,6 +317,20 @@ PYBIND11_MODULE(sdofid, m) {
       .def_readonly("source", &Id::source)
       .def_readonly("channel", &Id::channel)
       .def_readonly("model", &Id::model)
+      .def_property_readonly(
+          "model_source",
+          [](const Id& id) { return std::string(sdofid::to_string(id.model_source)); },
+          "where the FRF shape came from: option, names, header, criterion or default")
+      .def_readonly("model_evidence", &Id::model_evidence)
+      .def_property_readonly(
+          "model_scores",
+          [](const Id& id) {
+            py::list out;
+            for (const auto& s : id.model_scores)
+              out.append(py::make_tuple(std::string(sdofid::to_string(s.model)), s.bic));
+            return out;
+          },
+          "criterion: (shape, BIC) of every candidate, best first")
       .def_readonly("warnings", &Id::warnings)
       .def_readonly("report", &Id::report)
       .def_readonly("sample_rate_hz", &Id::sample_rate_hz)

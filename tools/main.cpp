@@ -95,7 +95,7 @@ int main(int argc, char** argv) try {
   std::vector<std::string> files;
   sdofid::FileOptions fo;
   bool json = false;
-  std::string band, model = "receptance";
+  std::string band, model;
   std::optional<double> mass, fs;
   std::optional<std::size_t> block;
   app.add_option("files", files,
@@ -114,8 +114,9 @@ int main(int argc, char** argv) try {
   app.add_flag("--frf", fo.frf, "identify in the frequency domain (FRF tables, sweeps)");
   app.add_option("--model", model,
                  "FRF shape: receptance, mobility, accelerance, base-relative, transmissibility, "
-                 "eccentric-mass, transmitted-force, seismometer, accelerometer")
-      ->capture_default_str();
+                 "eccentric-mass, transmitted-force, seismometer, accelerometer (default: "
+                 "the shape the file states by its names, units or UFF header, else the one "
+                 "of least BIC; sweeps: receptance)");
   app.add_option("--input", fo.input, "sweep: the input column (default: first after time)");
   app.add_option("--output", fo.output, "sweep: the output column (default: the next one)");
   app.add_option("--block", block, "UFF: the 1-based dataset-58 block")->check(CLI::PositiveNumber);
@@ -153,9 +154,11 @@ int main(int argc, char** argv) try {
     if (!fo.identify.band)
       return usage_error("--band wants F1:F2 in Hz with 0 <= F1 < F2, got '" + band + "'");
   }
-  const auto m = sdofid::parse_frf_model(model);
-  if (!m) return usage_error("unknown --model '" + model + "' (see sdof-id --help)");
-  fo.identify.model = *m;
+  if (!model.empty()) {
+    const auto m = sdofid::parse_frf_model(model);
+    if (!m) return usage_error("unknown --model '" + model + "' (see sdof-id --help)");
+    fo.identify.model = *m;
+  }
   fo.identify.mass_kg = mass;
   fo.sample_rate_hz = fs;
   fo.block = block;

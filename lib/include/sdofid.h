@@ -46,7 +46,11 @@ extern "C" {
 #define SDOFID_ERROR_MALFORMED_INPUT 4  /* the data are not a valid record */
 #define SDOFID_ERROR_NOT_IDENTIFIABLE 5 /* valid record, no identifiable oscillator in it */
 
-/* FRF shapes (sdofid_options.model), THEORY.md section 4. */
+/* FRF shapes (sdofid_options.model), THEORY.md section 4. SDOFID_MODEL_AUTO: the shape the
+ * record states (FRF files: column names and units, the UFF58 header), else the one of least
+ * BIC (the JSON's "model", "model_source" and "model_scores" say which and why); sweeps:
+ * receptance. 0 (a zero-initialised struct) is receptance, used as given. */
+#define SDOFID_MODEL_AUTO (-1)
 #define SDOFID_MODEL_RECEPTANCE 0
 #define SDOFID_MODEL_MOBILITY 1
 #define SDOFID_MODEL_ACCELERANCE 2

@@ -11,6 +11,7 @@
 
 #include "cli_support.hpp"
 #include "sdofid.h"
+#include "nlohmann/json.hpp"
 #include "sdofid/pipeline/api.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/core/error.hpp"
@@ -148,10 +149,28 @@ TEST(CApi, FrfComplexAndMagnitudeOnly) {
                                 m.rows(), nullptr, &r),
             SDOFID_OK)
       << sdofid_last_error();
-  const auto idm = identify_frf_magnitude_data(m.columns[0], m.columns[1]);
+  FrfDataOptions receptance;  // NULL options: receptance as given, as a zero struct
+  receptance.identify.model = FrfModel::kReceptance;
+  const auto idm = identify_frf_magnitude_data(m.columns[0], m.columns[1], {}, receptance);
   ASSERT_TRUE(idm);
   expect_matches(r, *idm);
   EXPECT_NEAR(r.natural_frequency_hz, 50.0, 0.5);
+
+  // SDOFID_MODEL_AUTO: the shape of least BIC, as the C++ default; the JSON says which and why.
+  sdofid_options autom = {};
+  autom.model = SDOFID_MODEL_AUTO;
+  ASSERT_EQ(sdofid_identify_frf(t.columns[0].data(), t.columns[1].data(), t.columns[2].data(),
+                                t.columns[3].data(), t.rows(), &autom, &r),
+            SDOFID_OK)
+      << sdofid_last_error();
+  const auto ida = identify_frf_data(t.columns[0], h, t.columns[3]);
+  ASSERT_TRUE(ida);
+  expect_matches(r, *ida);
+  EXPECT_EQ(ida->model_source, ModelSource::kCriterion);
+  const auto j = nlohmann::json::parse(sdofid_last_json());
+  EXPECT_EQ(j["model_source"], "criterion");
+  EXPECT_EQ(j["model"], ida->model);
+  EXPECT_EQ(j["model_scores"].size(), ida->model_scores.size());
 }
 
 TEST(CApi, SweepBothVariants) {

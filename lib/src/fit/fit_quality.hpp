@@ -17,6 +17,7 @@ FitQuality fit_quality(const FitResult& r) {
   q.r_squared = r.r_squared;
   q.nrmse = r.nrmse;
   q.residual_rms = r.residual_rms;
+  if constexpr (requires { r.weighted_cost; }) q.weighted_cost = r.weighted_cost;
   return q;
 }
 

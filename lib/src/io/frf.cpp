@@ -1,6 +1,8 @@
 // FRF tables: header interpretation and conversion to FrfRecord.
 #include "sdofid/io/frf.hpp"
 
+#include "sdofid/io/frf_quantity.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -56,7 +58,7 @@ Unit parse_unit(std::string_view text) {
     return Unit::kRadPerS;
   if (u == "deg" || u == "degree" || u == "degrees" || u == "\xc2\xb0") return Unit::kDeg;
   if (u == "rad" || u == "radian" || u == "radians") return Unit::kRad;
-  if (u == "db") return Unit::kDb;
+  if (u == "db" || u.starts_with("dbre")) return Unit::kDb;  // "dB", "dB re 1 (m/s^2)/N"
   return Unit::kOther;
 }
 
@@ -233,6 +235,32 @@ std::string columns_text(const std::vector<std::size_t>& cols) {
   return out;
 }
 
+// The stem an FRF part joins. An unnamed part ("phase [deg]" beside "|H| [(m/s^2)/N]", "imag"
+// after "H_real") completes the FRF just before it when that FRF has the other half of the pair
+// and not this one; otherwise it is its own (unnamed) FRF.
+std::string stem_for_part(const std::vector<FrfGroup>& groups, const Header& h) {
+  if (!key_of(h.stem).empty() || groups.empty() || groups.back().key.empty()) return h.stem;
+  const FrfGroup& last = groups.back();
+  bool completes = false;
+  switch (h.role) {
+    case Role::kPhase:
+      completes = last.mag && !last.phase;
+      break;
+    case Role::kMagnitude:
+      completes = last.phase && !last.mag;
+      break;
+    case Role::kImag:
+      completes = last.re && !last.im;
+      break;
+    case Role::kReal:
+      completes = last.im && !last.re;
+      break;
+    default:
+      break;
+  }
+  return completes ? last.name : h.stem;
+}
+
 struct Grouping {
   std::vector<FrfGroup> groups;
   std::optional<std::size_t> shared_coherence;  // a coherence column without a stem
@@ -285,7 +313,7 @@ Expected<Grouping> group_columns(const Table& table) {
       case Role::kImag:
       case Role::kMagnitude:
       case Role::kPhase: {
-        FrfGroup& g = group_for(h.stem, c);
+        FrfGroup& g = group_for(stem_for_part(out.groups, h), c);
         std::optional<std::size_t>* slot = h.role == Role::kReal    ? &g.re
                                            : h.role == Role::kImag  ? &g.im
                                            : h.role == Role::kPhase ? &g.phase
@@ -495,6 +523,14 @@ Expected<FrfRecord> to_frf_record(const Table& table, std::string_view column_sp
         return std::unexpected(
             located(table, "magnitude out of range: " + number_text(mag[r]), r, *g.mag));
     }
+  }
+
+  std::vector<std::string> headers;
+  for (std::size_t c : g.columns) headers.push_back(table.names[c]);
+  if (auto stated = frf_shape_from_headers(headers)) {
+    rec.stated_model = stated->model;
+    rec.stated_by = ModelSource::kNames;
+    rec.stated_evidence = std::move(stated->evidence);
   }
 
   if (g.coh) {

@@ -15,6 +15,8 @@
 // of ASCII lines that follow (11), number of binary bytes after them, 4 unused fields.
 #include "sdofid/io/uff.hpp"
 
+#include "sdofid/io/frf_quantity.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -1319,6 +1321,11 @@ Expected<FrfRecord> to_frf_record(const UffFunction& function, std::string sourc
   r.frequency_hz = std::move(*x);
   r.response = f.values;
   r.has_phase = f.is_complex();
+  if (auto stated = frf_shape_from_uff(f)) {
+    r.stated_model = stated->model;
+    r.stated_by = ModelSource::kHeader;
+    r.stated_evidence = std::move(stated->evidence);
+  }
   return r;
 }
 

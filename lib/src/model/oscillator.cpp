@@ -186,4 +186,20 @@ std::string_view to_string(FrfModel model) noexcept {
   return "receptance";
 }
 
+std::string_view to_string(ModelSource source) noexcept {
+  switch (source) {
+    case ModelSource::kOption:
+      return "option";
+    case ModelSource::kNames:
+      return "names";
+    case ModelSource::kHeader:
+      return "header";
+    case ModelSource::kCriterion:
+      return "criterion";
+    case ModelSource::kDefault:
+      break;
+  }
+  return "default";
+}
+
 }  // namespace sdofid

@@ -43,6 +43,29 @@ std::string pad(std::string s, std::size_t w, bool right = false) {
   return right ? std::string(w - s.size(), ' ') + s : s + std::string(w - s.size(), ' ');
 }
 
+// "accelerance, from the names (unit '(m/s^2)/N')", "receptance, chosen by BIC (runner-up
+// mobility, BIC +3.2)", "mobility, as given".
+std::string model_text(const Identification& id) {
+  std::string out = id.model;
+  switch (id.model_source) {
+    case ModelSource::kOption:
+      return out + ", as given";
+    case ModelSource::kNames:
+    case ModelSource::kHeader:
+      return out + ", from the " + (id.model_source == ModelSource::kNames ? "names" : "header") +
+             (id.model_evidence.empty() ? "" : " (" + id.model_evidence + ")");
+    case ModelSource::kCriterion:
+      out += ", chosen by BIC";
+      if (id.model_scores.size() > 1)
+        out += " (runner-up " + std::string(to_string(id.model_scores[1].model)) + ", BIC " +
+               fmt("%+.3g", id.model_scores[1].bic - id.model_scores[0].bic) + ")";
+      return out;
+    case ModelSource::kDefault:
+      break;
+  }
+  return out + ", assumed";
+}
+
 }  // namespace
 
 std::string to_json(const Identification& id, int indent) {
@@ -50,6 +73,7 @@ std::string to_json(const Identification& id, int indent) {
   ordered_json j;
   if (!id.source.empty()) j["file"] = id.source;
   j["kind"] = id.kind;
+  j["status"] = id.status == Status::kSuspect ? "suspect" : "ok";
   if (!id.channel.empty()) j["channel"] = id.channel;
   j["method"] = r.method;
   j["natural_frequency_hz"] = num(r.natural_frequency_hz);
@@ -57,7 +81,17 @@ std::string to_json(const Identification& id, int indent) {
   j["damping_ratio"] = num(r.damping_ratio);
   j["damping_ratio_std"] = num(r.damping_ratio_std);
   j["damped_frequency_hz"] = num(r.damped_frequency_hz);
-  if (!id.model.empty()) j["model"] = id.model;
+  if (!id.model.empty()) {
+    j["model"] = id.model;
+    j["model_source"] = std::string(to_string(id.model_source));
+    if (!id.model_evidence.empty()) j["model_evidence"] = id.model_evidence;
+    if (!id.model_scores.empty()) {
+      ordered_json scores = ordered_json::array();
+      for (const auto& s : id.model_scores)
+        scores.push_back({{"model", std::string(to_string(s.model))}, {"bic", num(s.bic)}});
+      j["model_scores"] = std::move(scores);
+    }
+  }
   ordered_json est = ordered_json::array();
   for (const auto& e : id.estimates) est.push_back(estimate_json(e));
   j["estimates"] = std::move(est);
@@ -113,7 +147,9 @@ std::string format_report(const Identification& id) {
            fmt("%g", *id.mass_kg) + " kg)\n";
     out += "  damping coeff.     c    = " + fmt("%.6g", id.physical->damping_n_s_per_m) + " N s/m\n";
   }
-  out += "  recommended: " + r.method + "\n\n";
+  out += "  recommended: " + r.method + "\n";
+  if (!id.model.empty()) out += "  model: " + model_text(id) + "\n";
+  out += "\n";
 
   const std::size_t wm = 26, wn = 26;
   out += "  " + pad("method", wm) + pad("f_n [Hz]", wn) + pad("zeta", wn) + "f_d [Hz]\n";

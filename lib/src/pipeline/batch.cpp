@@ -261,9 +261,12 @@ Expected<std::vector<std::filesystem::path>> list_records(const std::filesystem:
 
 int batch_exit_code(std::span<const BatchItem> items) {
   int worst = 0;
-  for (const BatchItem& it : items)
+  for (const BatchItem& it : items) {
     if (!it.result)
       worst = std::max(worst, static_cast<int>(exit_code_for(it.result.error().code)));
+    else if (it.result->status == Status::kSuspect)
+      worst = std::max(worst, static_cast<int>(ExitCode::kSuspect));
+  }
   return worst;
 }
 

@@ -25,6 +25,7 @@
 #include "sdofid/fit/frf_fit.hpp"
 #include "sdofid/estimators/half_power.hpp"
 #include "sdofid/pipeline/identify.hpp"
+#include "pipeline/frf_route.hpp"
 
 namespace sdofid {
 namespace {
@@ -206,7 +207,7 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
   if (options.mass_kg && !(*options.mass_kg > 0.0))
     return make_error(ErrorCode::kInvalidArgument, "the mass must be positive", src);
 
-  const FrfModel model = options.model;
+  const FrfModel model = options.model.value_or(FrfModel::kReceptance);
   const std::string model_name(to_string(model));
   std::vector<double> mag(n);
   for (std::size_t j = 0; j < n; ++j)
@@ -721,7 +722,9 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
 
 }  // namespace
 
-Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOptions& options) {
+namespace detail {
+
+Expected<Identification> identify_frf_shape(const FrfRecord& frf, const IdentifyOptions& options) {
   bool band_suspect = false;
   auto id = identify_frf_in(frf, options, AutoBand::kHighestLine, band_suspect);
   if (options.band || !band_suspect) return id;
@@ -744,5 +747,7 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
   }
   return id;
 }
+
+}  // namespace detail
 
 }  // namespace sdofid

@@ -184,7 +184,10 @@ Expected<Identification> identify_sweep_impl(const TimeRecord& record, std::size
   est->frf.source = src;
   est->frf.name = out_name + "/" + in_name;
 
+  // The shape: as given, else receptance (a force input).
+  const FrfModel model = options.model.value_or(FrfModel::kReceptance);
   IdentifyOptions fo = options;
+  fo.model = model;
   auto frf_id = identify_frf(est->frf, fo);
   std::optional<Error> frf_error;
   const std::string band_text = num(excited.low_hz, 4) + "-" + num(excited.high_hz, 4) + " Hz";
@@ -212,7 +215,8 @@ Expected<Identification> identify_sweep_impl(const TimeRecord& record, std::size
   id.kind = "sweep";
   id.source = src;
   id.channel = in_name + " -> " + out_name;
-  id.model = std::string(to_string(options.model));
+  id.model = std::string(to_string(model));
+  id.model_source = options.model ? ModelSource::kOption : ModelSource::kDefault;
   id.window_start_s = record.time_s.size() == n ? record.time_s.front() : 0.0;
   id.window_end_s =
       record.time_s.size() == n ? record.time_s.back() : static_cast<double>(n - 1) / fs;
@@ -261,7 +265,7 @@ Expected<Identification> identify_sweep_impl(const TimeRecord& record, std::size
   }
 
   // ---- Time-domain route.
-  if (!has_time_domain_model(options.model)) {
+  if (!has_time_domain_model(model)) {
     if (frf_error) return std::unexpected(*frf_error);
     warnings.push_back("the " + id.model +
                        " shape has no time-domain model (improper transfer function); the "
@@ -307,7 +311,7 @@ Expected<Identification> identify_sweep_impl(const TimeRecord& record, std::size
   // can pass for a resonance there too).
   for (const auto& [f0, z0] : starts) {
     SweepFitOptions so;
-    so.model = options.model;
+    so.model = model;
     so.initial_natural_frequency_hz = std::min(f0, 0.49 * fs);
     so.initial_damping_ratio = z0;
     so.max_iterations = options.max_iterations;

@@ -2,8 +2,11 @@
 
 #include <complex>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "sdofid/model/oscillator.hpp"
 
 namespace sdofid {
 
@@ -34,6 +37,11 @@ struct FrfRecord {
   std::vector<std::complex<double>> response;  ///< H(f); magnitude in real part when !has_phase
   bool has_phase = true;                   ///< false for magnitude-only tables
   std::vector<double> coherence;           ///< empty, or one value in [0, 1] per line
+  /// The FRF's shape as the file states it (column names and units of a table, the UFF58
+  /// header's data types and units), when it states one; see io/frf_quantity.hpp.
+  std::optional<FrfModel> stated_model;
+  ModelSource stated_by = ModelSource::kDefault;  ///< kNames (table) or kHeader (UFF)
+  std::string stated_evidence;  ///< what says so, for the report: e.g. "unit '(m/s^2)/N'"
 
   [[nodiscard]] std::size_t size() const noexcept { return frequency_hz.size(); }
 };

@@ -78,4 +78,16 @@ enum class FrfModel {
 [[nodiscard]] std::optional<FrfModel> parse_frf_model(std::string_view name) noexcept;
 [[nodiscard]] std::string_view to_string(FrfModel model) noexcept;
 
+/// Where the FRF shape an identification used came from.
+enum class ModelSource {
+  kDefault,    ///< nothing said (a sweep's force input: receptance)
+  kOption,     ///< given by the user (--model, IdentifyOptions::model)
+  kNames,      ///< stated by the table's column names or units
+  kHeader,     ///< stated by the UFF58 header (data types, units labels, function type)
+  kCriterion,  ///< chosen by an information criterion (BIC) among the shapes
+};
+
+/// "default", "option", "names", "header", "criterion".
+[[nodiscard]] std::string_view to_string(ModelSource source) noexcept;
+
 }  // namespace sdofid

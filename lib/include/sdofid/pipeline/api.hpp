@@ -23,7 +23,7 @@ struct DecayDataOptions {
 
 /// Options of identify_frf_data and identify_frf_magnitude_data.
 struct FrfDataOptions {
-  IdentifyOptions identify;  ///< band, mass, FRF model (receptance by default), iteration limit
+  IdentifyOptions identify;  ///< band, mass, FRF model (unset: least BIC), iteration limit
   std::string name = "H";    ///< FRF name reported in Identification::channel
   std::string source;        ///< names the record in messages and in the JSON ("file")
 };

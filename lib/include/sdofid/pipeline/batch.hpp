@@ -64,8 +64,9 @@ using BatchCallback = std::function<void(const BatchProgress&)>;
 [[nodiscard]] Expected<std::vector<std::filesystem::path>> list_records(
     const std::filesystem::path& dir);
 
-/// The exit code of a batch: 0 when every record was identified, otherwise the largest
-/// exit_code_for(error.code) among the failed records (README "Exit codes").
+/// The exit code of a batch: 0 when every record was identified, otherwise the largest of
+/// exit_code_for(error.code) among the failed records and 6 (ExitCode::kSuspect) for a record
+/// identified with Status::kSuspect (README "Exit codes").
 [[nodiscard]] int batch_exit_code(std::span<const BatchItem> items);
 
 /// The heading of the batch table, its columns as wide as format_batch_line's.

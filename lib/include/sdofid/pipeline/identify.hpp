@@ -55,6 +55,7 @@ struct FitQuality {
   double r_squared = kNaN;       ///< 1 - SS_res / SS_tot
   double nrmse = kNaN;           ///< rms(residual) / rms(data - mean)
   double residual_rms = kNaN;    ///< noise estimate
+  double weighted_cost = kNaN;   ///< 1/2 sum (r_j / sigma_j)^2 at the solution (when known)
 };
 
 /// Data and fitted curves kept for plots and reports.
@@ -115,6 +116,13 @@ struct BackbonePoint {
   ModeEstimate estimate;
 };
 
+/// One candidate FRF shape's score in the choice by information criterion (THEORY.md section 4
+/// shapes; BIC = m ln(2 cost / m) + k ln m over the same m residuals of the same band).
+struct ModelScore {
+  FrfModel model = FrfModel::kReceptance;
+  double bic = kNaN;
+};
+
 /// Everything identified from one record; the same numbers the CLI prints and writes as JSON.
 struct Identification {
   std::string kind;    ///< "free_decay", "frf" or "sweep"
@@ -130,6 +138,10 @@ struct Identification {
   std::size_t samples = 0;       ///< samples (or FRF lines) in the record
   std::size_t samples_used = 0;  ///< samples (or lines) in the analysed window
   std::string model;             ///< FRF shape fitted ("receptance", ...), empty for decays
+  ModelSource model_source = ModelSource::kDefault;  ///< where `model` came from
+  std::string model_evidence;    ///< kNames / kHeader: what states it ("unit '(m/s^2)/N'")
+  /// kCriterion: every candidate shape's score, best (the chosen one) first, the runner-up next.
+  std::vector<ModelScore> model_scores;
   std::optional<double> mass_kg;
   std::optional<PhysicalParameters> physical;  ///< with a known mass (THEORY.md section 1)
   Status status = Status::kOk;
@@ -149,8 +161,11 @@ struct IdentifyOptions {
   std::optional<Band> band;
   /// Known mass: then k and c are reported too.
   std::optional<double> mass_kg;
-  /// FRF shape for FRF tables and sweeps (THEORY.md section 4).
-  FrfModel model = FrfModel::kReceptance;
+  /// FRF shape for FRF tables and sweeps (THEORY.md section 4). Unset: an FRF's shape is the
+  /// one its file states (FrfRecord::stated_model), else the candidate shape of least BIC
+  /// (identify_frf); a sweep's is receptance. Set: used as given (a warning when the file states
+  /// another shape).
+  std::optional<FrfModel> model;
   /// Free decays: model a linear drift besides the offset (auto when unset).
   std::optional<bool> remove_drift;
   /// Iteration limit of every nonlinear fit.
@@ -169,7 +184,16 @@ struct IdentifyOptions {
                                                            std::size_t channel,
                                                            const IdentifyOptions& options = {});
 
-/// FRF table (THEORY.md sections 4-5). Without options.band the band is the dominant peak of |H|
+/// FRF table (THEORY.md sections 4-5). The shape: options.model when set (model_source
+/// kOption; a warning when frf.stated_model is another shape); else frf.stated_model (kNames or
+/// kHeader, model_evidence says what states it); else each of receptance, mobility, accelerance
+/// and transmissibility is fitted and the one of least BIC on the same band's residuals is
+/// kept, receptance when none is 2 or more below it (weak evidence, Kass and Raftery 1995); the
+/// first candidate's refusals decide whether there is a resonance (kCriterion; model_scores
+/// lists every candidate, the kept one first). When the kept shape and the runner-up are within
+/// 2 in BIC and their poles differ by more than 3 combined std, the result is kSuspect.
+///
+/// Without options.band the band is the dominant peak of |H|
 /// +- 4 half-power bandwidths (at least +- 15 lines); where that band is refused, or the fitted
 /// f_n lies outside it, it is chosen around the peak of |H|'s 5-line average, then (up to 2048
 /// lines) it is the whole table, with a warning.
