@@ -32,6 +32,14 @@ std::optional<sdofid::Band> parse_band(const std::string& s) {
   }
 }
 
+// --model NAME into the options: true when NAME is empty (not given: the file's shape) or a
+// known shape.
+bool set_model(const std::string& name, sdofid::IdentifyOptions& options) {
+  if (name.empty()) return true;
+  options.model = sdofid::parse_frf_model(name);
+  return options.model.has_value();
+}
+
 int usage_error(const std::string& message) {
   std::cerr << "sdof-id: error: " << message << "\n";
   return static_cast<int>(sdofid::ExitCode::kUsage);
@@ -154,11 +162,8 @@ int main(int argc, char** argv) try {
     if (!fo.identify.band)
       return usage_error("--band wants F1:F2 in Hz with 0 <= F1 < F2, got '" + band + "'");
   }
-  if (!model.empty()) {
-    const auto m = sdofid::parse_frf_model(model);
-    if (!m) return usage_error("unknown --model '" + model + "' (see sdof-id --help)");
-    fo.identify.model = *m;
-  }
+  if (!set_model(model, fo.identify))
+    return usage_error("unknown --model '" + model + "' (see sdof-id --help)");
   fo.identify.mass_kg = mass;
   fo.sample_rate_hz = fs;
   fo.block = block;

@@ -127,12 +127,24 @@ int finish(const Expected<Identification>& id, sdofid_result* out) {
   return SDOFID_OK;
 }
 
+// sdofid_options::model -> IdentifyOptions::model (SDOFID_MODEL_AUTO: unset); an error message
+// for an unknown code.
+std::optional<std::string> convert_model(int32_t model, sdofid::IdentifyOptions& io) {
+  if (model < SDOFID_MODEL_AUTO || model > SDOFID_MODEL_ACCELEROMETER)
+    return "unknown model " + std::to_string(model) + " (SDOFID_MODEL_*)";
+  static constexpr sdofid::FrfModel kModels[] = {
+      sdofid::FrfModel::kReceptance,       sdofid::FrfModel::kMobility,
+      sdofid::FrfModel::kAccelerance,      sdofid::FrfModel::kBaseRelative,
+      sdofid::FrfModel::kTransmissibility, sdofid::FrfModel::kEccentricMass,
+      sdofid::FrfModel::kTransmittedForce, sdofid::FrfModel::kSeismometer,
+      sdofid::FrfModel::kAccelerometer};
+  if (model != SDOFID_MODEL_AUTO) io.model = kModels[model];
+  return std::nullopt;
+}
+
 // sdofid_options -> IdentifyOptions; an error message when a field is out of range.
 std::optional<std::string> convert(const sdofid_options* o, sdofid::IdentifyOptions& io) {
-  if (o == nullptr) {  // the defaults, as a zero-initialised struct: receptance as given
-    io.model = sdofid::FrfModel::kReceptance;
-    return std::nullopt;
-  }
+  if (o == nullptr) return convert_model(SDOFID_MODEL_RECEPTANCE, io);  // as a {0} struct
   const bool no_band = o->band_low_hz == 0.0 && o->band_high_hz == 0.0;
   if (!no_band) {
     if (!(std::isfinite(o->band_low_hz) && std::isfinite(o->band_high_hz) &&
@@ -146,15 +158,7 @@ std::optional<std::string> convert(const sdofid_options* o, sdofid::IdentifyOpti
       return "mass_kg must be a positive number of kg (0: unknown)";
     io.mass_kg = o->mass_kg;
   }
-  if (o->model < SDOFID_MODEL_AUTO || o->model > SDOFID_MODEL_ACCELEROMETER)
-    return "unknown model " + std::to_string(o->model) + " (SDOFID_MODEL_*)";
-  static constexpr sdofid::FrfModel kModels[] = {
-      sdofid::FrfModel::kReceptance,       sdofid::FrfModel::kMobility,
-      sdofid::FrfModel::kAccelerance,      sdofid::FrfModel::kBaseRelative,
-      sdofid::FrfModel::kTransmissibility, sdofid::FrfModel::kEccentricMass,
-      sdofid::FrfModel::kTransmittedForce, sdofid::FrfModel::kSeismometer,
-      sdofid::FrfModel::kAccelerometer};
-  if (o->model != SDOFID_MODEL_AUTO) io.model = kModels[o->model];
+  if (auto e = convert_model(o->model, io)) return e;
   if (o->drift < -1 || o->drift > 1) return "drift must be -1, 0 (auto) or 1";
   if (o->drift != 0) io.remove_drift = o->drift > 0;
   if (o->max_iterations < 0) return "max_iterations must be positive (0: the default 100)";

@@ -407,6 +407,20 @@ std::string number_text(double v) {
   return buf;
 }
 
+// An empty record with the shape the FRF's column names and units state, if they do
+// (frf_quantity.hpp).
+FrfRecord record_with_stated_shape(const Table& table, const FrfGroup& g) {
+  FrfRecord rec;
+  std::vector<std::string> headers;
+  for (std::size_t c : g.columns) headers.push_back(table.names[c]);
+  if (auto stated = frf_shape_from_headers(headers)) {
+    rec.stated_model = stated->model;
+    rec.stated_by = ModelSource::kNames;
+    rec.stated_evidence = std::move(stated->evidence);
+  }
+  return rec;
+}
+
 }  // namespace
 
 std::optional<double> frequency_unit_to_hz(std::string_view header) {
@@ -468,7 +482,7 @@ Expected<FrfRecord> to_frf_record(const Table& table, std::string_view column_sp
   if (rows == 0)
     return make_error(ErrorCode::kMalformedInput, "the FRF table has no data rows", table.source);
 
-  FrfRecord rec;
+  FrfRecord rec = record_with_stated_shape(table, g);
   rec.source = table.source;
   rec.name = g.name;
   rec.has_phase = g.re.has_value() || g.phase.has_value();
@@ -523,14 +537,6 @@ Expected<FrfRecord> to_frf_record(const Table& table, std::string_view column_sp
         return std::unexpected(
             located(table, "magnitude out of range: " + number_text(mag[r]), r, *g.mag));
     }
-  }
-
-  std::vector<std::string> headers;
-  for (std::size_t c : g.columns) headers.push_back(table.names[c]);
-  if (auto stated = frf_shape_from_headers(headers)) {
-    rec.stated_model = stated->model;
-    rec.stated_by = ModelSource::kNames;
-    rec.stated_evidence = std::move(stated->evidence);
   }
 
   if (g.coh) {

@@ -184,10 +184,7 @@ Expected<Identification> identify_sweep_impl(const TimeRecord& record, std::size
   est->frf.source = src;
   est->frf.name = out_name + "/" + in_name;
 
-  // The shape: as given, else receptance (a force input).
-  const FrfModel model = options.model.value_or(FrfModel::kReceptance);
   IdentifyOptions fo = options;
-  fo.model = model;
   auto frf_id = identify_frf(est->frf, fo);
   std::optional<Error> frf_error;
   const std::string band_text = num(excited.low_hz, 4) + "-" + num(excited.high_hz, 4) + " Hz";
@@ -215,8 +212,7 @@ Expected<Identification> identify_sweep_impl(const TimeRecord& record, std::size
   id.kind = "sweep";
   id.source = src;
   id.channel = in_name + " -> " + out_name;
-  id.model = std::string(to_string(model));
-  id.model_source = options.model ? ModelSource::kOption : ModelSource::kDefault;
+  id.model = std::string(to_string(*options.model));
   id.window_start_s = record.time_s.size() == n ? record.time_s.front() : 0.0;
   id.window_end_s =
       record.time_s.size() == n ? record.time_s.back() : static_cast<double>(n - 1) / fs;
@@ -265,7 +261,7 @@ Expected<Identification> identify_sweep_impl(const TimeRecord& record, std::size
   }
 
   // ---- Time-domain route.
-  if (!has_time_domain_model(model)) {
+  if (!has_time_domain_model(*options.model)) {
     if (frf_error) return std::unexpected(*frf_error);
     warnings.push_back("the " + id.model +
                        " shape has no time-domain model (improper transfer function); the "
@@ -311,7 +307,7 @@ Expected<Identification> identify_sweep_impl(const TimeRecord& record, std::size
   // can pass for a resonance there too).
   for (const auto& [f0, z0] : starts) {
     SweepFitOptions so;
-    so.model = model;
+    so.model = *options.model;
     so.initial_natural_frequency_hz = std::min(f0, 0.49 * fs);
     so.initial_damping_ratio = z0;
     so.max_iterations = options.max_iterations;
@@ -410,7 +406,12 @@ Expected<Identification> identify_sweep(const TimeRecord& record, std::size_t in
                                         std::size_t output, bool frequency_domain,
                                         const IdentifyOptions& options) {
   try {
-    return identify_sweep_impl(record, input, output, frequency_domain, options);
+    // The shape: as given, else receptance (a force input).
+    IdentifyOptions resolved = options;
+    resolved.model = options.model.value_or(FrfModel::kReceptance);
+    auto id = identify_sweep_impl(record, input, output, frequency_domain, resolved);
+    if (id) id->model_source = options.model ? ModelSource::kOption : ModelSource::kDefault;
+    return id;
   } catch (const std::exception& e) {
     return make_error(ErrorCode::kInternal, std::string("identify_sweep failed: ") + e.what(),
                       record.source);

@@ -35,25 +35,13 @@ std::string num(double v, int digits = 4) {
   return buf;
 }
 
-// The numerator of a shape up to a complex gain: shapes in one class fit the same.
+// The numerator of a shape up to a complex gain: shapes in one class fit the same. Those of
+// one numerator power (THEORY.md section 4) do, but for transmissibility's (1 + i 2 zeta Omega)
+// and transmitted force's Omega^2 (1 + i 2 zeta Omega).
 int shape_class(FrfModel m) {
-  switch (m) {
-    case FrfModel::kReceptance:
-    case FrfModel::kAccelerometer:
-      return 0;
-    case FrfModel::kMobility:
-      return 1;
-    case FrfModel::kAccelerance:
-    case FrfModel::kBaseRelative:
-    case FrfModel::kEccentricMass:
-    case FrfModel::kSeismometer:
-      return 2;
-    case FrfModel::kTransmissibility:
-      return 3;
-    case FrfModel::kTransmittedForce:
-      return 4;
-  }
-  return 0;
+  if (m == FrfModel::kTransmissibility) return 3;
+  if (m == FrfModel::kTransmittedForce) return 4;
+  return numerator_power(m);
 }
 
 // BIC = m ln(2 cost / m) + k ln m of the recommended fit (2 cost: the weighted residual sum of
