@@ -35,7 +35,8 @@ set(SDOFID_PRIVATE_HEADERS
   src/fit/ceres_support.hpp
   src/fit/fit_quality.hpp
   src/io/file_kind.hpp
-  src/output/format.hpp)
+  src/output/format.hpp
+  src/pipeline/decay_stages.hpp)
 list(TRANSFORM SDOFID_PRIVATE_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 # The public C++ headers (installed under include/sdofid/<stage>/); sdofid/sdofid.hpp forwards
 # every one of them.
