@@ -36,7 +36,8 @@ set(SDOFID_PRIVATE_HEADERS
   src/fit/fit_quality.hpp
   src/io/file_kind.hpp
   src/output/format.hpp
-  src/pipeline/decay_stages.hpp)
+  src/pipeline/decay_stages.hpp
+  src/pipeline/frf_stages.hpp)
 list(TRANSFORM SDOFID_PRIVATE_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 # The public C++ headers (installed under include/sdofid/<stage>/); sdofid/sdofid.hpp forwards
 # every one of them.

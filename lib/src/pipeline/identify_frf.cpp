@@ -1,14 +1,23 @@
-// identify_frf: an FRF table -> f_n, zeta (THEORY.md sections 4-5).
+// identify_frf: an FRF table -> f_n, zeta (THEORY.md sections 4-5), as named stages.
 //
-// 1. The band: options.band, or the dominant peak (largest prominence) +- 4 half-power
-//    bandwidths (at least +- 15 lines), cut at the minimum between it and any other
-//    significant peak.
-// 2. Peak picking and the half-power bandwidth (eq. 105 and its exact inversion per shape).
-// 3. The Ceres fit of G shape(f / f_n; zeta) (+ residual terms when they pay for themselves by
-//    BIC; of conj(H) when that fits better), weighted by the coherence when there is one; G is
-//    then refitted as real when its phase is within 2.5 standard errors of 0 or 180 deg.
-// 4. Refusals (kNotIdentifiable): a flat FRF, no local maximum, a peak less than 10 % above
-//    its bases or less than 8 noise std (from second differences) above them, < 7 lines.
+// Stages (declared with their types in frf_stages.hpp, defined here, in this order):
+//   frf_lines      -> FrfLines     the checked table, |H|, the first line above 0 Hz
+//   frf_band       -> FrfBand      options.band, or the dominant peak (largest prominence) +- 4
+//                                  half-power bandwidths (at least +- 15 lines), cut at the
+//                                  minimum between it and any other significant peak; or the
+//                                  whole table (AutoBand: the retries of identify_frf)
+//   frf_start      -> FrfStart     peak picking and the half-power bandwidth (eq. 105 and its
+//                                  exact inversion per shape): the fit's start, and from what
+//   frf_fit_stage  -> FrfFitStage  the Ceres fit of G shape(f / f_n; zeta) (+ residual terms when
+//                                  they pay for themselves by BIC; of conj(H) when that fits
+//                                  better), weighted by the coherence when there is one; G is
+//                                  then refitted as real when its phase is within 2.5 standard
+//                                  errors of 0 or 180 deg
+//   resonance_test                 refusals (kNotIdentifiable): a fit that explains too little
+//                                  (F test), an unresolved peak no higher than a noise spike
+//   frf_fit_estimate, recommend    the fit's estimate and checks; the recommended estimate
+// Refused earlier (kNotIdentifiable): a flat FRF, no local maximum, a peak less than 10 % above
+// its bases or less than 3 noise std (from second differences) above them, < 7 lines.
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -17,11 +26,13 @@
 #include <numeric>
 #include <span>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
-#include "fit/fit_quality.hpp"
 #include "dsp/median.hpp"
+#include "fit/fit_quality.hpp"
+#include "pipeline/frf_stages.hpp"
 #include "sdofid/fit/frf_fit.hpp"
 #include "sdofid/estimators/half_power.hpp"
 #include "sdofid/pipeline/identify.hpp"
@@ -55,7 +66,7 @@ std::pair<std::size_t, std::size_t> half_power_lines(const std::vector<double>& 
   return {l, r};
 }
 
-constexpr std::size_t kMinLines = 7;          // fewer lines in the band: refused
+using detail::kMinFrfLines;                   // fewer lines in the band: refused
 constexpr double kBandHalfWidths = 4.0;       // automatic band: peak +- 4 bandwidths ...
 constexpr std::size_t kMinHalfLines = 15;     // ... and at least +- 15 lines
 constexpr double kMinPeakToBase = 1.1;        // a resonance rises 10 % above its bases ...
@@ -170,16 +181,20 @@ double bic(const FrfFitResult& r) {
          static_cast<double>(r.parameters) * std::log(m);
 }
 
-// How the band is chosen without options.band: around the peak (and bandwidth) of |H|, or of
-// its 5-line average; or the whole table.
-enum class AutoBand { kHighestLine, kFiveLineAverage, kWholeTable };
+// The choices of stage 3 and the resonance's qualification.
+constexpr double kRealGainStds = 2.5;          // |arg G| within 2.5 std of 0 / 180: G is real
+constexpr std::size_t kMinResidualLines = 12;  // residual terms (4 more parameters) from 12 lines
+constexpr double kAlternateStartRatio = 2.0;   // the 5-line average's width 2x off: fit from it too
+constexpr double kSignificantProminence = 0.1; // another peak counts with 10 % of the prominence
+constexpr double kSignificantSigmas = 6.0;     // ... or 6 noise std (noise alone: 2e-9)
+constexpr double kZetaLowerBound = 1.01e-8;    // the fit's bound on zeta (1e-8) and 1 % above
+constexpr double kPhaseCheckRSquared = 0.5;    // the phase is judged only on a fit that explains
 
-// identify_frf with the automatic band chosen by `how`. `band_suspect` says whether the band
-// failed: an error for |H| largest at its edge, or for a fit that explains too little of it;
-// or an identification whose fitted f_n lies outside it.
-Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOptions& options,
-                                         AutoBand how, bool& band_suspect) {
-  band_suspect = false;
+}  // namespace
+
+namespace detail {
+
+Expected<FrfLines> frf_lines(const FrfRecord& frf, const IdentifyOptions& options) {
   const std::string& src = frf.source;
   const std::size_t n = frf.size();
   if (n == 0) return make_error(ErrorCode::kMalformedInput, "the FRF has no lines", src);
@@ -205,59 +220,59 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
                       src);
   if (options.mass_kg && !(*options.mass_kg > 0.0))
     return make_error(ErrorCode::kInvalidArgument, "the mass must be positive", src);
-
-  const FrfModel model = options.model;
-  const std::string model_name(to_string(model));
-  std::vector<double> mag(n);
+  FrfLines lines;
+  lines.frf = &frf;
+  lines.magnitude.resize(n);
   for (std::size_t j = 0; j < n; ++j)
-    mag[j] = frf.has_phase ? std::abs(frf.response[j]) : std::abs(frf.response[j].real());
-
-  Identification id;
-  id.kind = "frf";
-  id.source = src;
-  id.channel = frf.name;
-  id.model = model_name;
-  id.samples = n;
-  id.mass_kg = options.mass_kg;
-
+    lines.magnitude[j] = frf.has_phase ? std::abs(frf.response[j]) : std::abs(frf.response[j].real());
   // DC lines carry nothing about a resonance (and are often spurious): never used.
-  std::size_t positive = 0;
-  while (positive < n && !(frf.frequency_hz[positive] > 0.0)) ++positive;
+  while (lines.positive < n && !(frf.frequency_hz[lines.positive] > 0.0)) ++lines.positive;
+  return lines;
+}
 
-  // ---- 1. The band.
-  std::size_t first = positive, last = n;
+namespace {
+
+// The lines a band of options.band holds, or all lines above 0 Hz; refused below kMinFrfLines.
+Expected<std::pair<std::size_t, std::size_t>> candidate_lines(const FrfLines& lines,
+                                                              const IdentifyOptions& options) {
+  const FrfRecord& frf = *lines.frf;
+  const std::size_t n = lines.size();
+  std::size_t first = lines.positive, last = n;
   if (options.band) {
     while (first < n && frf.frequency_hz[first] < options.band->low_hz) ++first;
     last = first;
     while (last < n && frf.frequency_hz[last] <= options.band->high_hz) ++last;
-    if (last - first < kMinLines)
+    if (last - first < kMinFrfLines)
       return make_error(ErrorCode::kNotIdentifiable,
                         "the band " + num(options.band->low_hz) + "-" + num(options.band->high_hz) +
                             " Hz holds " + std::to_string(last - first) + " FRF lines; at least " +
-                            std::to_string(kMinLines) + " are needed",
-                        src);
-  } else if (n - positive < kMinLines) {
+                            std::to_string(kMinFrfLines) + " are needed",
+                        frf.source);
+  } else if (n - lines.positive < kMinFrfLines) {
     return make_error(ErrorCode::kNotIdentifiable,
-                      "the FRF has " + std::to_string(n - positive) + " lines; at least " +
-                          std::to_string(kMinLines) + " are needed",
-                      src);
+                      "the FRF has " + std::to_string(n - lines.positive) + " lines; at least " +
+                          std::to_string(kMinFrfLines) + " are needed",
+                      frf.source);
   }
-  {
-    const auto [lo, hi] = std::minmax_element(mag.begin() + static_cast<std::ptrdiff_t>(first),
-                                              mag.begin() + static_cast<std::ptrdiff_t>(last));
-    if (!(*hi > *lo))
-      return make_error(ErrorCode::kNotIdentifiable,
-                        "the FRF is flat (|H| = " + num(*hi) + " on every line" +
-                            (options.band ? " of the band" : "") + "): no resonance",
-                        src);
-  }
-  const double sigma = noise_std(frf, mag, first, last);
-  // The automatic band's peak and its bandwidth are read from |H| or from its 5-line average.
-  const bool averaged = how == AutoBand::kFiveLineAverage;
-  const std::vector<double> avg_mag =
-      averaged ? five_line_average(mag, first, last) : std::vector<double>{};
-  const std::vector<double>& peak_mag = averaged ? avg_mag : mag;
-  const std::vector<ProminentPeak> peaks = prominent_peaks(peak_mag, first, last);
+  const std::vector<double>& mag = lines.magnitude;
+  const auto [lo, hi] = std::minmax_element(mag.begin() + static_cast<std::ptrdiff_t>(first),
+                                            mag.begin() + static_cast<std::ptrdiff_t>(last));
+  if (!(*hi > *lo))
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "the FRF is flat (|H| = " + num(*hi) + " on every line" +
+                          (options.band ? " of the band" : "") + "): no resonance",
+                      frf.source);
+  return std::pair{first, last};
+}
+
+// The most prominent peak of `peak_mag` over [first, last); refused when there is none, or
+// when it rises less than 10 % or 3 noise std above its bases.
+Expected<ProminentPeak> dominant_peak(const FrfLines& lines, const std::vector<double>& peak_mag,
+                                      const std::vector<ProminentPeak>& peaks, std::size_t first,
+                                      std::size_t last, double sigma,
+                                      const IdentifyOptions& options) {
+  const FrfRecord& frf = *lines.frf;
+  const std::vector<double>& mag = lines.magnitude;
   auto dominant = std::max_element(
       peaks.begin(), peaks.end(),
       [](const ProminentPeak& a, const ProminentPeak& b) { return a.prominence < b.prominence; });
@@ -270,7 +285,7 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
                       "no peak " + std::string(options.band ? "in the band" : "in the FRF") +
                           ": |H| is largest at its edge (" + num(frf.frequency_hz[top]) +
                           " Hz), with no local maximum inside",
-                      src);
+                      frf.source);
   }
   const ProminentPeak main_peak = *dominant;
   if (peak_mag[main_peak.line] < kMinPeakToBase * main_peak.base ||
@@ -282,446 +297,588 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
             num(100.0 * (peak_mag[main_peak.line] / std::max(main_peak.base, 1e-300) - 1.0), 3) +
             " % above its surroundings (" + num(main_peak.prominence / std::max(sigma, 1e-300), 3) +
             " noise std)",
-        src);
+        frf.source);
+  return main_peak;
+}
 
+// Peak +- 4 line-level half-power bandwidths, at least +- 15 lines, cut at other peaks. The
+// bandwidth is that of |H| or of its 5-line average, whichever is wider: at low SNR a noise
+// spike on the top of a broad peak would make the raw one a line or two, the band too narrow
+// to show the resonance (and its F test fail).
+std::pair<std::size_t, std::size_t> band_around_peak(const FrfLines& lines,
+                                                     const std::vector<double>& peak_mag,
+                                                     const std::vector<ProminentPeak>& peaks,
+                                                     const ProminentPeak& main_peak,
+                                                     std::size_t first, std::size_t last,
+                                                     double sigma) {
+  const std::vector<double>& f_hz = lines.frf->frequency_hz;
+  const std::size_t k = main_peak.line;
+  auto [l, r] = half_power_lines(peak_mag, k, first, last);
+  const auto [sl, sr] = half_power_lines(five_line_average(lines.magnitude, first, last), k, first, last);
+  if (sr - sl > r - l) l = sl, r = sr;
+  const double spacing =
+      (f_hz[std::min(k + 1, last - 1)] - f_hz[k > first ? k - 1 : k]) /
+      static_cast<double>(std::min(k + 1, last - 1) - (k > first ? k - 1 : k));
+  const double bw = std::max(f_hz[r] - f_hz[l], 2.0 * spacing);
+  const double fk = f_hz[k];
+  double lo_f = fk - kBandHalfWidths * bw, hi_f = fk + kBandHalfWidths * bw;
+  std::size_t b_first = first, b_last = last;
+  while (b_first < k && f_hz[b_first] < lo_f) ++b_first;
+  while (b_last > k + 1 && f_hz[b_last - 1] > hi_f) --b_last;
+  b_first = std::min(b_first, k >= first + kMinHalfLines ? k - kMinHalfLines : first);
+  b_last = std::max(b_last, std::min(last, k + kMinHalfLines + 1));
+  // Other significant peaks: cut at the lowest line between them and the main peak.
+  const double significant = std::max(kSignificantProminence * main_peak.prominence, kSignificantSigmas * sigma);
+  for (const ProminentPeak& p : peaks) {
+    if (p.line == k || p.prominence < significant) continue;
+    if (p.line < k && p.line >= b_first) {
+      std::size_t m = p.line;
+      for (std::size_t j = p.line; j < k; ++j)
+        if (peak_mag[j] < peak_mag[m]) m = j;
+      b_first = std::max(b_first, m);
+    } else if (p.line > k && p.line < b_last) {
+      std::size_t m = p.line;
+      for (std::size_t j = k + 1; j <= p.line; ++j)
+        if (peak_mag[j] < peak_mag[m]) m = j;
+      b_last = std::min(b_last, m + 1);
+    }
+  }
+  return {b_first, b_last};
+}
+
+}  // namespace
+
+Expected<FrfBand> frf_band(const FrfLines& lines, const IdentifyOptions& options, AutoBand how) {
+  const FrfRecord& frf = *lines.frf;
+  const Expected<std::pair<std::size_t, std::size_t>> candidates = candidate_lines(lines, options);
+  if (!candidates) return std::unexpected(candidates.error());
+  auto [first, last] = *candidates;
+  FrfBand b;
+  b.how = how;
+  b.noise_std = noise_std(frf, lines.magnitude, first, last);
+  // The automatic band's peak and its bandwidth are read from |H| or from its 5-line average.
+  const bool averaged = how == AutoBand::kFiveLineAverage;
+  const std::vector<double> avg_mag =
+      averaged ? five_line_average(lines.magnitude, first, last) : std::vector<double>{};
+  const std::vector<double>& peak_mag = averaged ? avg_mag : lines.magnitude;
+  const std::vector<ProminentPeak> peaks = prominent_peaks(peak_mag, first, last);
+  const Expected<ProminentPeak> main_peak =
+      dominant_peak(lines, peak_mag, peaks, first, last, b.noise_std, options);
+  if (!main_peak) return std::unexpected(main_peak.error());
+  b.peak_line = main_peak->line;
   if (!options.band && how == AutoBand::kWholeTable) {
-    id.band = Band{frf.frequency_hz[first], frf.frequency_hz[last - 1]};
+    b.source = FrfBand::Source::kWholeTable;
+    b.band = Band{frf.frequency_hz[first], frf.frequency_hz[last - 1]};
   } else if (!options.band) {
-    // Peak +- 4 line-level half-power bandwidths, at least +- 15 lines, cut at other peaks. The
-    // bandwidth is that of |H| or of its 5-line average, whichever is wider: at low SNR a noise
-    // spike on the top of a broad peak would make the raw one a line or two, the band too narrow
-    // to show the resonance (and its F test fail).
-    const std::size_t k = main_peak.line;
-    auto [l, r] = half_power_lines(peak_mag, k, first, last);
-    const auto [sl, sr] = half_power_lines(five_line_average(mag, first, last), k, first, last);
-    if (sr - sl > r - l) l = sl, r = sr;
-    const double spacing =
-        (frf.frequency_hz[std::min(k + 1, last - 1)] - frf.frequency_hz[k > first ? k - 1 : k]) /
-        static_cast<double>(std::min(k + 1, last - 1) - (k > first ? k - 1 : k));
-    const double bw = std::max(frf.frequency_hz[r] - frf.frequency_hz[l], 2.0 * spacing);
-    const double fk = frf.frequency_hz[k];
-    double lo_f = fk - kBandHalfWidths * bw, hi_f = fk + kBandHalfWidths * bw;
-    std::size_t b_first = first, b_last = last;
-    while (b_first < k && frf.frequency_hz[b_first] < lo_f) ++b_first;
-    while (b_last > k + 1 && frf.frequency_hz[b_last - 1] > hi_f) --b_last;
-    b_first = std::min(b_first, k >= first + kMinHalfLines ? k - kMinHalfLines : first);
-    b_last = std::max(b_last, std::min(last, k + kMinHalfLines + 1));
-    // Other significant peaks: cut at the lowest line between them and the main peak.
-    const double significant = std::max(0.1 * main_peak.prominence, 6.0 * sigma);
-    for (const ProminentPeak& p : peaks) {
-      if (p.line == k || p.prominence < significant) continue;
-      if (p.line < k && p.line >= b_first) {
-        std::size_t m = p.line;
-        for (std::size_t j = p.line; j < k; ++j)
-          if (peak_mag[j] < peak_mag[m]) m = j;
-        b_first = std::max(b_first, m);
-      } else if (p.line > k && p.line < b_last) {
-        std::size_t m = p.line;
-        for (std::size_t j = k + 1; j <= p.line; ++j)
-          if (peak_mag[j] < peak_mag[m]) m = j;
-        b_last = std::min(b_last, m + 1);
-      }
-    }
-    first = b_first;
-    last = b_last;
-    id.band = Band{frf.frequency_hz[first], frf.frequency_hz[last - 1]};
+    std::tie(first, last) = band_around_peak(lines, peak_mag, peaks, *main_peak, first, last, b.noise_std);
+    b.source = FrfBand::Source::kAroundPeak;
+    b.band = Band{frf.frequency_hz[first], frf.frequency_hz[last - 1]};
   } else {
-    id.band = *options.band;
+    b.source = FrfBand::Source::kOption;
+    b.band = *options.band;
   }
-  const std::size_t used = last - first;
-  id.samples_used = used;
-  if (used < kMinLines)
+  b.first = first;
+  b.last = last;
+  if (b.size() < kMinFrfLines)
     return make_error(ErrorCode::kNotIdentifiable,
-                      "the resonance's band holds only " + std::to_string(used) + " lines", src);
+                      "the resonance's band holds only " + std::to_string(b.size()) + " lines",
+                      frf.source);
+  return b;
+}
 
-  const std::span<const double> f_all(frf.frequency_hz);
-  const std::span<const double> f_band = f_all.subspan(first, used);
-  const std::span<const Complex> h_band =
-      std::span<const Complex>(frf.response).subspan(first, used);
+namespace {
 
-  // ---- 2. Peak picking and half-power bandwidth.
-  HalfPowerOptions hpo;
-  hpo.model = model;
-  // The 5-line average of |H| over the band and its highest line: at low SNR they show a broad
-  // peak where a noise spike can top |H| (a second look at the peak, and a second fit start).
-  const std::vector<double> band_avg = five_line_average(mag, first, last);
-  const auto avg_top = static_cast<std::size_t>(
-      std::max_element(band_avg.begin() + static_cast<std::ptrdiff_t>(first),
-                       band_avg.begin() + static_cast<std::ptrdiff_t>(last)) -
-      band_avg.begin());
-  PeakPick peak = pick_peak(f_all, mag, model, first, last);
-  if (!peak.interior && how != AutoBand::kHighestLine) {
-    // A second look (see identify_frf): the highest line is noise at the band's edge; the peak
-    // is the highest line of |H| within the half-power band of its 5-line average.
-    const auto [l, r] = half_power_lines(band_avg, avg_top, first, last);
-    if (r >= l + 2) peak = pick_peak(f_all, mag, model, l, r + 1);
-  }
-  if (!peak.interior) {
-    band_suspect = true;
-    return make_error(ErrorCode::kNotIdentifiable,
-                      "no peak in the band: |H| is largest at its edge (" +
-                          num(frf.frequency_hz[peak.line]) + " Hz)",
-                      src);
-  }
-  Estimate pick = make_estimate("peak_pick", peak.frequency_hz, kNaN);
-  pick.note = "interpolated peak of |H|; peak picking gives no damping";
-  pick.numbers = {{"peak_magnitude", peak.magnitude},
-                  {"peak_line_hz", frf.frequency_hz[peak.line]}};
-  id.estimates.push_back(pick);
-
-  const auto hp = half_power(f_all, mag, hpo, first, last);
-  double start_fn = peak.frequency_hz, start_zeta = kNaN;
-  if (hp) {
-    Estimate approx = make_estimate("half_power", hp->peak.frequency_hz, hp->damping_ratio_approx);
-    approx.numbers = {{"lower_hz", hp->lower_hz},
-                      {"upper_hz", hp->upper_hz},
-                      {"peak_magnitude", hp->peak.magnitude},
-                      {"lines_in_band", static_cast<double>(hp->lines_in_band)},
-                      {"band_lines", hp->band_lines}};
-    approx.note = "eq. 105: zeta = (f2 - f1) / (2 f_peak)";
-    Estimate exact =
-        make_estimate("half_power_exact", hp->natural_frequency_hz_exact, hp->damping_ratio_exact);
-    exact.numbers = approx.numbers;
-    exact.note = "exact half-power relation of the " + model_name + " shape (THEORY.md section 5)";
-    if (!std::isfinite(hp->damping_ratio_exact)) {
-      exact.valid = false;
-      exact.note = "the half-power band admits no exact " + model_name + " inversion";
-    }
-    if (!hp->resolved) {
-      id.warnings.push_back("half-power band holds only " + num(hp->band_lines, 2) +
-                            " lines: the half-power estimate is unresolved");
-      approx.valid = false;
-      exact.valid = false;
-      approx.note += "; unresolved (" + num(hp->band_lines, 2) + " lines in the band)";
-      exact.note += "; unresolved (" + num(hp->band_lines, 2) + " lines in the band)";
-    }
-    id.estimates.push_back(approx);
-    id.estimates.push_back(exact);
-    if (std::isfinite(hp->damping_ratio_exact)) {
-      start_fn = hp->natural_frequency_hz_exact;
-      start_zeta = hp->damping_ratio_exact;
-    } else {
-      start_zeta = hp->damping_ratio_approx;
-    }
-  } else {
+// The half-power estimates (eq. 105 and the shape's exact inversion, THEORY.md section 5).
+void half_power_estimates(const FrfStart& s, const std::string& model_name, Identification& id) {
+  const auto& hp = s.half_power;
+  if (!hp) {
     Estimate approx = make_estimate("half_power", kNaN, kNaN);
     approx.valid = false;
     approx.note = hp.error().message;
     id.estimates.push_back(approx);
     id.warnings.push_back("half-power estimate unavailable: " + hp.error().message);
+    return;
   }
-  if (!(start_zeta > 0.0)) {
-    // A line-level bandwidth, at least one line wide.
-    const auto [l, r] = half_power_lines(mag, peak.line, first, last);
-    start_zeta = std::max(frf.frequency_hz[r] - frf.frequency_hz[l], 1e-9) / (2.0 * start_fn);
+  Estimate approx = make_estimate("half_power", hp->peak.frequency_hz, hp->damping_ratio_approx);
+  approx.numbers = {{"lower_hz", hp->lower_hz},
+                    {"upper_hz", hp->upper_hz},
+                    {"peak_magnitude", hp->peak.magnitude},
+                    {"lines_in_band", static_cast<double>(hp->lines_in_band)},
+                    {"band_lines", hp->band_lines}};
+  approx.note = "eq. 105: zeta = (f2 - f1) / (2 f_peak)";
+  Estimate exact =
+      make_estimate("half_power_exact", hp->natural_frequency_hz_exact, hp->damping_ratio_exact);
+  exact.numbers = approx.numbers;
+  exact.note = "exact half-power relation of the " + model_name + " shape (THEORY.md section 5)";
+  if (!std::isfinite(hp->damping_ratio_exact)) {
+    exact.valid = false;
+    exact.note = "the half-power band admits no exact " + model_name + " inversion";
   }
-  start_zeta = std::clamp(start_zeta, 1e-6, 1.0);
+  if (!hp->resolved) {
+    id.warnings.push_back("half-power band holds only " + num(hp->band_lines, 2) +
+                          " lines: the half-power estimate is unresolved");
+    approx.valid = false;
+    exact.valid = false;
+    approx.note += "; unresolved (" + num(hp->band_lines, 2) + " lines in the band)";
+    exact.note += "; unresolved (" + num(hp->band_lines, 2) + " lines in the band)";
+  }
+  id.estimates.push_back(approx);
+  id.estimates.push_back(exact);
+}
 
-  // ---- 3. The fit.
-  std::vector<double> sig;
-  if (!frf.coherence.empty()) {
-    sig = coherence_noise_std(h_band, std::span<const double>(frf.coherence).subspan(first, used));
+}  // namespace
+
+Expected<FrfStart> frf_start(const FrfLines& lines, const FrfBand& band,
+                             const IdentifyOptions& options, Identification& id,
+                             bool& band_suspect) {
+  const FrfRecord& frf = *lines.frf;
+  const std::vector<double>& mag = lines.magnitude;
+  const std::size_t first = band.first, last = band.last;
+  const std::span<const double> f_all(frf.frequency_hz);
+  FrfStart s;
+  // The 5-line average of |H| over the band and its highest line: at low SNR they show a broad
+  // peak where a noise spike can top |H| (a second look at the peak, and a second fit start).
+  s.band_average = five_line_average(mag, first, last);
+  s.average_top = static_cast<std::size_t>(
+      std::max_element(s.band_average.begin() + static_cast<std::ptrdiff_t>(first),
+                       s.band_average.begin() + static_cast<std::ptrdiff_t>(last)) -
+      s.band_average.begin());
+  s.peak = pick_peak(f_all, mag, options.model, first, last);
+  if (!s.peak.interior && band.how != AutoBand::kHighestLine) {
+    // A second look (see identify_frf): the highest line is noise at the band's edge; the peak
+    // is the highest line of |H| within the half-power band of its 5-line average.
+    const auto [l, r] = half_power_lines(s.band_average, s.average_top, first, last);
+    if (r >= l + 2) s.peak = pick_peak(f_all, mag, options.model, l, r + 1);
   }
-  FrfFitOptions fo;
-  fo.model = model;
-  fo.initial_natural_frequency_hz = start_fn;
-  fo.initial_damping_ratio = start_zeta;
+  if (!s.peak.interior) {
+    band_suspect = true;
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "no peak in the band: |H| is largest at its edge (" +
+                          num(frf.frequency_hz[s.peak.line]) + " Hz)",
+                      frf.source);
+  }
+  Estimate pick = make_estimate("peak_pick", s.peak.frequency_hz, kNaN);
+  pick.note = "interpolated peak of |H|; peak picking gives no damping";
+  pick.numbers = {{"peak_magnitude", s.peak.magnitude},
+                  {"peak_line_hz", frf.frequency_hz[s.peak.line]}};
+  id.estimates.push_back(pick);
+
+  HalfPowerOptions hpo;
+  hpo.model = options.model;
+  s.half_power = half_power(f_all, mag, hpo, first, last);
+  half_power_estimates(s, std::string(to_string(options.model)), id);
+  const auto& hp = s.half_power;
+  s.natural_frequency_hz = s.peak.frequency_hz;
+  if (hp && std::isfinite(hp->damping_ratio_exact)) {
+    s.natural_frequency_hz = hp->natural_frequency_hz_exact;
+    s.damping_ratio = hp->damping_ratio_exact;
+    s.source = FrfStart::Source::kHalfPowerExact;
+  } else if (hp) {
+    s.damping_ratio = hp->damping_ratio_approx;
+    s.source = FrfStart::Source::kHalfPowerApprox;
+  }
+  if (!(s.damping_ratio > 0.0)) {
+    // A line-level bandwidth, at least one line wide.
+    const auto [l, r] = half_power_lines(mag, s.peak.line, first, last);
+    s.damping_ratio = std::max(frf.frequency_hz[r] - frf.frequency_hz[l], 1e-9) / (2.0 * s.natural_frequency_hz);
+    s.source = FrfStart::Source::kLineBandwidth;
+  }
+  s.damping_ratio = std::clamp(s.damping_ratio, 1e-6, 1.0);
+  return s;
+}
+
+namespace {
+
+// The half-power start reads |H| line by line: at low SNR a noise spike on a broad peak makes
+// it a narrow one, beyond the reach of the fit's start search. Where the 5-line average of |H|
+// says otherwise (a width 2x off), the fit from there too; the better stays.
+void try_alternate_start(const FrfLines& lines, const FrfBand& band, const FrfStart& start,
+                         std::span<const double> f_band, std::span<const Complex> h_band,
+                         FrfFitStage& st) {
+  const std::vector<double>& f_hz = lines.frf->frequency_hz;
+  const auto [l, r] = half_power_lines(start.band_average, start.average_top, band.first, band.last);
+  const double fs_hz = f_hz[start.average_top];
+  const double zs = std::clamp((f_hz[r] - f_hz[l]) / (2.0 * fs_hz), 1e-6, 1.0);
+  if (!(zs > kAlternateStartRatio * start.damping_ratio || zs < start.damping_ratio / kAlternateStartRatio)) return;
+  FrfFitOptions so = st.options;
+  so.initial_natural_frequency_hz = fs_hz;
+  so.initial_damping_ratio = zs;
+  auto other = fit_frf(f_band, h_band, st.noise_std, so);
+  if (other && (!st.fit || other->weighted_cost < st.fit->weighted_cost)) {
+    st.fit = std::move(other);
+    st.alternate_start = true;
+  }
+}
+
+// A gain whose phase is consistent with 0 or 180 deg (within 2.5 standard errors) is fitted
+// as real, the physical gain of the right model: std(f_n) then drops (no phase to trade).
+void try_real_gain(std::span<const double> f_band, std::span<const Complex> h_band,
+                   FrfFitStage& st) {
+  const double ph = std::arg(st.fit->gain);
+  st.free_phase_deg = ph * 180.0 / std::numbers::pi;
+  st.free_phase_std_deg = st.fit->gain_phase_std_rad * 180.0 / std::numbers::pi;
+  const double off = std::min(std::abs(ph), std::numbers::pi - std::abs(ph));
+  if (!(std::isfinite(st.fit->gain_phase_std_rad) && off <= kRealGainStds * st.fit->gain_phase_std_rad)) {
+    return;
+  }
+  FrfFitOptions go = st.options;
+  go.upper_residual = go.lower_residual = st.residual_terms;
+  go.real_gain = true;
+  go.initial_natural_frequency_hz = st.fit->natural_frequency_hz;
+  go.initial_damping_ratio = st.fit->damping_ratio;
+  go.initial_search = false;
+  auto real = fit_frf(f_band, h_band, st.noise_std, go);
+  if (real && real->converged) {
+    st.fit = std::move(real);
+    st.real_gain = true;
+  }
+}
+
+}  // namespace
+
+FrfFitStage frf_fit_stage(const FrfLines& lines, const FrfBand& band, const FrfStart& start,
+                          const IdentifyOptions& options, std::vector<std::string>& warnings) {
+  const FrfRecord& frf = *lines.frf;
+  const std::size_t used = band.size();
+  const std::span<const double> f_band = std::span<const double>(frf.frequency_hz).subspan(band.first, used);
+  const std::span<const Complex> h_band = std::span<const Complex>(frf.response).subspan(band.first, used);
+  FrfFitStage st;
+  if (!frf.coherence.empty()) {
+    st.noise_std = coherence_noise_std(h_band, std::span<const double>(frf.coherence).subspan(band.first, used));
+  }
+  FrfFitOptions& fo = st.options;
+  fo.model = options.model;
+  fo.initial_natural_frequency_hz = start.natural_frequency_hz;
+  fo.initial_damping_ratio = start.damping_ratio;
   fo.magnitude_only = !frf.has_phase;
   fo.max_iterations = options.max_iterations;
-  auto fit = fit_frf(f_band, h_band, sig, fo);
-  {
-    // The half-power start reads |H| line by line: at low SNR a noise spike on a broad peak
-    // makes it a narrow one, beyond the reach of the fit's start search. Where the 5-line
-    // average of |H| says otherwise (a width 2x off), the fit from there too; the better stays.
-    const auto [l, r] = half_power_lines(band_avg, avg_top, first, last);
-    const double fs_hz = frf.frequency_hz[avg_top];
-    const double zs =
-        std::clamp((frf.frequency_hz[r] - frf.frequency_hz[l]) / (2.0 * fs_hz), 1e-6, 1.0);
-    if (zs > 2.0 * start_zeta || zs < 0.5 * start_zeta) {
-      FrfFitOptions so = fo;
-      so.initial_natural_frequency_hz = fs_hz;
-      so.initial_damping_ratio = zs;
-      auto other = fit_frf(f_band, h_band, sig, so);
-      if (other && (!fit || other->weighted_cost < fit->weighted_cost)) fit = std::move(other);
-    }
-  }
-  if (fit && frf.has_phase) {
+  st.fit = fit_frf(f_band, h_band, st.noise_std, fo);
+  try_alternate_start(lines, band, start, f_band, h_band, st);
+  if (st.fit && frf.has_phase) {
     FrfFitOptions co = fo;
     co.conjugate = true;
-    auto conj = fit_frf(f_band, h_band, sig, co);
-    if (conj && conj->weighted_cost < fit->weighted_cost) {
-      fit = std::move(conj);
+    auto conj = fit_frf(f_band, h_band, st.noise_std, co);
+    if (conj && conj->weighted_cost < st.fit->weighted_cost) {
+      st.fit = std::move(conj);
       fo = co;
-      id.warnings.push_back(
+      st.conjugated = true;
+      warnings.push_back(
           "the phase rises through the resonance: the FRF is written in the opposite sign "
           "convention (H(-w)); its conjugate was fitted");
     }
   }
-  bool residual_terms = false;
-  if (fit && frf.has_phase && used >= 12) {
+  if (st.fit && frf.has_phase && used >= kMinResidualLines) {
     FrfFitOptions ro = fo;
     ro.upper_residual = ro.lower_residual = true;
-    ro.initial_natural_frequency_hz = fit->natural_frequency_hz;
-    ro.initial_damping_ratio = fit->damping_ratio;
+    ro.initial_natural_frequency_hz = st.fit->natural_frequency_hz;
+    ro.initial_damping_ratio = st.fit->damping_ratio;
     ro.initial_search = false;  // started at the plain fit's solution
-    auto res = fit_frf(f_band, h_band, sig, ro);
-    if (res && bic(*res) < bic(*fit)) {
-      fit = std::move(res);
-      residual_terms = true;
+    auto res = fit_frf(f_band, h_band, st.noise_std, ro);
+    if (res && bic(*res) < bic(*st.fit)) {
+      st.fit = std::move(res);
+      st.residual_terms = true;
     }
   }
+  if (st.fit && frf.has_phase) try_real_gain(f_band, h_band, st);
+  return st;
+}
 
-  // A gain whose phase is consistent with 0 or 180 deg (within 2.5 standard errors) is fitted
-  // as real, the physical gain of the right model: std(f_n) then drops (no phase to trade).
-  double free_phase_deg = kNaN, free_phase_std_deg = kNaN;
-  bool real_gain = false;
-  if (fit && frf.has_phase) {
-    const double ph = std::arg(fit->gain);
-    free_phase_deg = ph * 180.0 / std::numbers::pi;
-    free_phase_std_deg = fit->gain_phase_std_rad * 180.0 / std::numbers::pi;
-    const double off = std::min(std::abs(ph), std::numbers::pi - std::abs(ph));
-    if (std::isfinite(fit->gain_phase_std_rad) && off <= 2.5 * fit->gain_phase_std_rad) {
-      FrfFitOptions go = fo;
-      go.upper_residual = go.lower_residual = residual_terms;
-      go.real_gain = true;
-      go.initial_natural_frequency_hz = fit->natural_frequency_hz;
-      go.initial_damping_ratio = fit->damping_ratio;
-      go.initial_search = false;
-      auto real = fit_frf(f_band, h_band, sig, go);
-      if (real && real->converged) {
-        fit = std::move(real);
-        real_gain = true;
-      }
+// Is there a resonance at all? A noisy FRF's highest line can look like a peak; the fitted
+// resonance must explain the band's variation about its mean (the null model, 2 parameters,
+// 1 for magnitudes) significantly: F = R^2 / (1 - R^2) (N - p) / (p - p0). This, not the
+// height of a single line, decides, so a low-SNR FRF with many lines is still identified.
+Expected<void> resonance_test(const FrfLines& lines, const FrfBand& band, const FrfFitResult& fit,
+                              const IdentifyOptions& options) {
+  const FrfRecord& frf = *lines.frf;
+  const std::size_t used = band.size();
+  const double p0 = frf.has_phase ? 2.0 : 1.0;
+  const double p = static_cast<double>(fit.parameters);
+  const double dof = static_cast<double>(fit.residuals) - p;
+  const double r2 = std::clamp(fit.r_squared, 0.0, 1.0 - 1e-300);
+  const double f_ratio = p > p0 && dof > 0.0 ? r2 / (1.0 - r2) * dof / (p - p0) : 0.0;
+  if (!(f_ratio > kMinResonanceF)) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "no resonance" + std::string(options.band ? " in the band" : "") +
+                          ": the best-fitting resonance explains only " + num(100.0 * r2, 3) +
+                          " % of the FRF's variation there (F = " + num(f_ratio, 3) + ", needs " +
+                          num(kMinResonanceF, 2) + "): noise without a resonance?",
+                      frf.source);
+  }
+  // An unresolved fit (a half-power band under one line) rests on its highest line or two,
+  // and the F test does not know that f_n was free to settle on the highest of `used` noisy
+  // lines. That line must rise above the band's median |H| by more than the largest of `used`
+  // noise lines does but once in 1 / kSpikeFalseAlarm: with the Rayleigh tail P(|e| > t sigma)
+  // = exp(-t^2 / 2), t = sqrt(2 ln(used / kSpikeFalseAlarm)).
+  const std::span<const double> f_band = std::span<const double>(frf.frequency_hz).subspan(band.first, used);
+  const double resolved_lines = fitted_half_power_lines(fit, f_band);
+  if (!(resolved_lines < 1.0)) return {};
+  const std::span<const double> band_mag(lines.magnitude.data() + band.first, used);
+  const double rise =
+      (*std::max_element(band_mag.begin(), band_mag.end()) - median(band_mag)) / band.noise_std;
+  const double needed = std::sqrt(2.0 * std::log(static_cast<double>(used) / kSpikeFalseAlarm));
+  if (rise > needed) return {};
+  return make_error(
+      ErrorCode::kNotIdentifiable,
+      "no resonance" + std::string(options.band ? " in the band" : "") +
+          ": the fitted peak is unresolved (its half-power band spans " +
+          num(resolved_lines, 2) + " lines) and its highest line rises only " + num(rise, 3) +
+          " noise std above the median |H|, which the largest of " + std::to_string(used) +
+          " noise lines exceeds more often than once in " + num(1.0 / kSpikeFalseAlarm, 3) +
+          " (needs " + num(needed, 3) +
+          "): a noise spike? Finer lines or more averages would tell",
+      frf.source);
+}
+
+}  // namespace detail
+
+namespace {
+
+using namespace detail;
+
+// A warning when the fitted phase near resonance is far from the model's (the complex gain
+// absorbs it): e.g. acceleration data fitted as receptance.
+void phase_warning(FrfModel model, double phase, std::vector<std::string>& warnings) {
+  if (!(std::abs(phase) > kPhaseWarningDeg)) return;
+  const std::string model_name(to_string(model));
+  std::string like;
+  for (FrfModel m : {FrfModel::kReceptance, FrfModel::kMobility, FrfModel::kAccelerance}) {
+    const double d = wrap_deg(numerator_phase_deg(m) - numerator_phase_deg(model) - phase);
+    if (std::abs(d) < kPhaseWarningDeg && m != model)
+      like = " (it looks like " + std::string(to_string(m)) + " data)";
+  }
+  warnings.push_back(
+      "the fitted phase suggests this is not " +
+      std::string(std::string_view("aeiou").find(model_name[0]) != std::string_view::npos
+                      ? "an "
+                      : "a ") +
+      model_name + " FRF: near resonance the data's phase is " + num(phase, 3) +
+      " deg from the model's, which the fitted complex gain absorbs" + like +
+      "; e.g. acceleration data fitted as receptance, or an inverted sign convention");
+}
+
+// Mean coherence over the fitted half-power band (at least the 3 nearest lines).
+double coherence_near_resonance(const FrfRecord& frf, const FrfBand& band, const FrfFitResult& r) {
+  const double fn = r.natural_frequency_hz, half = r.damping_ratio * fn;
+  double s = 0.0;
+  std::size_t c = 0;
+  for (std::size_t j = band.first; j < band.last; ++j) {
+    if (std::abs(frf.frequency_hz[j] - fn) <= half) {
+      s += frf.coherence[j];
+      ++c;
     }
   }
-
-  // Is there a resonance at all? A noisy FRF's highest line can look like a peak; the fitted
-  // resonance must explain the band's variation about its mean (the null model, 2 parameters,
-  // 1 for magnitudes) significantly: F = R^2 / (1 - R^2) (N - p) / (p - p0). This, not the
-  // height of a single line, decides, so a low-SNR FRF with many lines is still identified.
-  if (fit) {
-    const double p0 = frf.has_phase ? 2.0 : 1.0;
-    const double p = static_cast<double>(fit->parameters);
-    const double dof = static_cast<double>(fit->residuals) - p;
-    const double r2 = std::clamp(fit->r_squared, 0.0, 1.0 - 1e-300);
-    const double f_ratio = p > p0 && dof > 0.0 ? r2 / (1.0 - r2) * dof / (p - p0) : 0.0;
-    if (!(f_ratio > kMinResonanceF)) {
-      band_suspect = true;
-      return make_error(ErrorCode::kNotIdentifiable,
-                        "no resonance" + std::string(options.band ? " in the band" : "") +
-                            ": the best-fitting resonance explains only " + num(100.0 * r2, 3) +
-                            " % of the FRF's variation there (F = " + num(f_ratio, 3) + ", needs " +
-                            num(kMinResonanceF, 2) + "): noise without a resonance?",
-                        src);
-    }
-    // An unresolved fit (a half-power band under one line) rests on its highest line or two,
-    // and the F test does not know that f_n was free to settle on the highest of `used` noisy
-    // lines. That line must rise above the band's median |H| by more than the largest of `used`
-    // noise lines does but once in 1 / kSpikeFalseAlarm: with the Rayleigh tail P(|e| > t sigma)
-    // = exp(-t^2 / 2), t = sqrt(2 ln(used / kSpikeFalseAlarm)).
-    const double resolved_lines = fitted_half_power_lines(*fit, f_band);
-    if (resolved_lines < 1.0) {
-      const std::span<const double> band_mag(mag.data() + first, used);
-      const double rise =
-          (*std::max_element(band_mag.begin(), band_mag.end()) - detail::median(band_mag)) / sigma;
-      const double needed = std::sqrt(2.0 * std::log(static_cast<double>(used) / kSpikeFalseAlarm));
-      if (!(rise > needed)) {
-        band_suspect = true;
-        return make_error(
-            ErrorCode::kNotIdentifiable,
-            "no resonance" + std::string(options.band ? " in the band" : "") +
-                ": the fitted peak is unresolved (its half-power band spans " +
-                num(resolved_lines, 2) + " lines) and its highest line rises only " + num(rise, 3) +
-                " noise std above the median |H|, which the largest of " + std::to_string(used) +
-                " noise lines exceeds more often than once in " + num(1.0 / kSpikeFalseAlarm, 3) +
-                " (needs " + num(needed, 3) +
-                "): a noise spike? Finer lines or more averages would tell",
-            src);
-      }
-    }
+  if (c < 3) {
+    std::vector<std::pair<double, std::size_t>> near;
+    for (std::size_t j = band.first; j < band.last; ++j)
+      near.emplace_back(std::abs(frf.frequency_hz[j] - fn), j);
+    std::sort(near.begin(), near.end());
+    s = 0.0;
+    c = 0;
+    for (std::size_t q = 0; q < std::min<std::size_t>(3, near.size()); ++q, ++c)
+      s += frf.coherence[near[q].second];
   }
+  return c ? s / static_cast<double>(c) : kNaN;
+}
 
-  Estimate fe = make_estimate("frf_fit", kNaN, kNaN);
-  if (fit) {
-    const FrfFitResult& r = *fit;
-    fe = make_estimate("frf_fit", r.natural_frequency_hz, r.damping_ratio);
-    fe.natural_frequency_hz_std = r.natural_frequency_hz_std;
-    fe.damping_ratio_std = r.damping_ratio_std;
-    fe.numbers = {{"gain_re", r.gain.real()},
-                  {"gain_im", r.gain.imag()},
-                  {"gain_abs", std::abs(r.gain)},
-                  {"gain_abs_std", r.gain_abs_std},
-                  {"gain_phase_deg", std::arg(r.gain) * 180.0 / std::numbers::pi},
-                  {"correlation_fn_zeta", r.correlation_fn_zeta},
-                  {"r_squared", r.r_squared},
-                  {"nrmse", r.nrmse},
-                  {"conjugated", r.conjugate ? 1.0 : 0.0},
-                  {"real_gain", real_gain ? 1.0 : 0.0},
-                  {"free_gain_phase_deg", free_phase_deg},
-                  {"free_gain_phase_std_deg", free_phase_std_deg},
-                  {"residual_terms", residual_terms ? 1.0 : 0.0}};
-    if (residual_terms) {
-      fe.numbers.push_back({"upper_residual_re", r.upper_residual.real()});
-      fe.numbers.push_back({"upper_residual_im", r.upper_residual.imag()});
-      fe.numbers.push_back({"lower_residual_re", r.lower_residual.real()});
-      fe.numbers.push_back({"lower_residual_im", r.lower_residual.imag()});
-    }
-    fe.note = std::string(r.magnitude_only ? "|G| |shape| fitted to |H| (no phase)"
-                                           : "complex G shape fitted to H") +
-              (real_gain ? " (G real: its fitted phase is consistent with 0 or 180 deg)" : "") +
-              (sig.empty() ? "" : ", weighted by coherence") +
-              (residual_terms ? ", with upper and lower residual terms" : "");
-    id.fit = detail::fit_quality(r);
-    if (!r.converged) id.warnings.push_back("the FRF fit did not converge: " + r.termination);
-    const double band_lo = f_band.front(), band_hi = f_band.back();
-    if (!(r.natural_frequency_hz >= band_lo && r.natural_frequency_hz <= band_hi)) {
-      band_suspect = true;
-      fe.valid = false;
-      fe.note += "; f_n outside the band";
-      id.warnings.push_back("the fitted f_n (" + num(r.natural_frequency_hz) +
-                            " Hz) lies outside the band " + num(band_lo) + "-" + num(band_hi) +
-                            " Hz");
-    }
-    if (r.damping_ratio <= 1.01e-8) {
-      fe.valid = false;
-      fe.note += "; zeta at its lower bound";
-      id.warnings.push_back("the fitted zeta ran to its lower bound: the damping is not resolved");
-    } else {
-      // The fitted half-power band in lines: below one line zeta rests on the tails of an
-      // unresolved peak (its phase mostly), which the gain and residual terms also shape.
-      const double fitted_lines = fitted_half_power_lines(r, f_band);
-      fe.numbers.push_back({"fitted_half_power_lines", fitted_lines});
-      if (fitted_lines < 1.0)
-        id.warnings.push_back("the fitted half-power band spans only " + num(fitted_lines, 2) +
-                              " lines: zeta is resolution-limited (it rests on the tails of an "
-                              "unresolved peak); finer lines are needed to trust it");
-    }
-    if (frf.has_phase && fe.valid && r.r_squared > 0.5) {
-      const double phase =
-          wrap_deg(std::isfinite(free_phase_deg) ? free_phase_deg
-                                                 : std::arg(r.gain) * 180.0 / std::numbers::pi);
-      if (std::abs(phase) > kPhaseWarningDeg) {
-        std::string like;
-        for (FrfModel m : {FrfModel::kReceptance, FrfModel::kMobility, FrfModel::kAccelerance}) {
-          const double d = wrap_deg(numerator_phase_deg(m) - numerator_phase_deg(model) - phase);
-          if (std::abs(d) < kPhaseWarningDeg && m != model)
-            like = " (it looks like " + std::string(to_string(m)) + " data)";
-        }
-        id.warnings.push_back(
-            "the fitted phase suggests this is not " +
-            std::string(std::string_view("aeiou").find(model_name[0]) != std::string_view::npos
-                            ? "an "
-                            : "a ") +
-            model_name + " FRF: near resonance the data's phase is " + num(phase, 3) +
-            " deg from the model's, which the fitted complex gain absorbs" + like +
-            "; e.g. acceleration data fitted as receptance, or an inverted sign convention");
-      }
-    }
-    if (!frf.coherence.empty()) {
-      // Mean coherence over the fitted half-power band (at least the 3 nearest lines).
-      const double fn = r.natural_frequency_hz, half = r.damping_ratio * fn;
-      double s = 0.0;
-      std::size_t c = 0;
-      for (std::size_t j = first; j < last; ++j) {
-        if (std::abs(frf.frequency_hz[j] - fn) <= half) {
-          s += frf.coherence[j];
-          ++c;
-        }
-      }
-      if (c < 3) {
-        std::vector<std::pair<double, std::size_t>> near;
-        for (std::size_t j = first; j < last; ++j)
-          near.emplace_back(std::abs(frf.frequency_hz[j] - fn), j);
-        std::sort(near.begin(), near.end());
-        s = 0.0;
-        c = 0;
-        for (std::size_t q = 0; q < std::min<std::size_t>(3, near.size()); ++q, ++c)
-          s += frf.coherence[near[q].second];
-      }
-      const double mean = c ? s / static_cast<double>(c) : kNaN;
-      fe.numbers.push_back({"coherence_near_resonance", mean});
-      if (mean < kLowCoherence)
-        id.warnings.push_back("coherence near the resonance is low (" + num(mean, 2) +
-                              "): noise, leakage or nonlinearity; the estimates are less reliable");
-    }
-  } else {
+// The fit's estimate (the fit succeeded), its checks and their warnings. `band_suspect` is set
+// when f_n lies outside the band.
+Estimate frf_fit_estimate(const FrfLines& lines, const FrfBand& band, const FrfFitStage& st,
+                          std::vector<std::string>& warnings, bool& band_suspect) {
+  const FrfRecord& frf = *lines.frf;
+  const FrfFitResult& r = *st.fit;
+  const std::span<const double> f_band = std::span<const double>(frf.frequency_hz).subspan(band.first, band.size());
+  Estimate fe = make_estimate("frf_fit", r.natural_frequency_hz, r.damping_ratio);
+  fe.natural_frequency_hz_std = r.natural_frequency_hz_std;
+  fe.damping_ratio_std = r.damping_ratio_std;
+  fe.numbers = {{"gain_re", r.gain.real()},
+                {"gain_im", r.gain.imag()},
+                {"gain_abs", std::abs(r.gain)},
+                {"gain_abs_std", r.gain_abs_std},
+                {"gain_phase_deg", std::arg(r.gain) * 180.0 / std::numbers::pi},
+                {"correlation_fn_zeta", r.correlation_fn_zeta},
+                {"r_squared", r.r_squared},
+                {"nrmse", r.nrmse},
+                {"conjugated", r.conjugate ? 1.0 : 0.0},
+                {"real_gain", st.real_gain ? 1.0 : 0.0},
+                {"free_gain_phase_deg", st.free_phase_deg},
+                {"free_gain_phase_std_deg", st.free_phase_std_deg},
+                {"residual_terms", st.residual_terms ? 1.0 : 0.0}};
+  if (st.residual_terms) {
+    fe.numbers.push_back({"upper_residual_re", r.upper_residual.real()});
+    fe.numbers.push_back({"upper_residual_im", r.upper_residual.imag()});
+    fe.numbers.push_back({"lower_residual_re", r.lower_residual.real()});
+    fe.numbers.push_back({"lower_residual_im", r.lower_residual.imag()});
+  }
+  fe.note = std::string(r.magnitude_only ? "|G| |shape| fitted to |H| (no phase)"
+                                         : "complex G shape fitted to H") +
+            (st.real_gain ? " (G real: its fitted phase is consistent with 0 or 180 deg)" : "") +
+            (st.noise_std.empty() ? "" : ", weighted by coherence") +
+            (st.residual_terms ? ", with upper and lower residual terms" : "");
+  if (!r.converged) warnings.push_back("the FRF fit did not converge: " + r.termination);
+  const double band_lo = f_band.front(), band_hi = f_band.back();
+  if (!(r.natural_frequency_hz >= band_lo && r.natural_frequency_hz <= band_hi)) {
+    band_suspect = true;
     fe.valid = false;
-    fe.note = fit.error().message;
-    id.warnings.push_back("the FRF fit failed: " + fit.error().message);
+    fe.note += "; f_n outside the band";
+    warnings.push_back("the fitted f_n (" + num(r.natural_frequency_hz) + " Hz) lies outside the band " +
+                       num(band_lo) + "-" + num(band_hi) + " Hz");
   }
-  id.estimates.push_back(fe);
+  if (r.damping_ratio <= kZetaLowerBound) {
+    fe.valid = false;
+    fe.note += "; zeta at its lower bound";
+    warnings.push_back("the fitted zeta ran to its lower bound: the damping is not resolved");
+  } else {
+    // The fitted half-power band in lines: below one line zeta rests on the tails of an
+    // unresolved peak (its phase mostly), which the gain and residual terms also shape.
+    const double fitted_lines = fitted_half_power_lines(r, f_band);
+    fe.numbers.push_back({"fitted_half_power_lines", fitted_lines});
+    if (fitted_lines < 1.0)
+      warnings.push_back("the fitted half-power band spans only " + num(fitted_lines, 2) +
+                         " lines: zeta is resolution-limited (it rests on the tails of an "
+                         "unresolved peak); finer lines are needed to trust it");
+  }
+  if (frf.has_phase && fe.valid && r.r_squared > kPhaseCheckRSquared) {
+    phase_warning(st.options.model, wrap_deg(std::isfinite(st.free_phase_deg)
+                                        ? st.free_phase_deg
+                                        : std::arg(r.gain) * 180.0 / std::numbers::pi),
+                  warnings);
+  }
+  if (!frf.coherence.empty()) {
+    const double mean = coherence_near_resonance(frf, band, r);
+    fe.numbers.push_back({"coherence_near_resonance", mean});
+    if (mean < kLowCoherence)
+      warnings.push_back("coherence near the resonance is low (" + num(mean, 2) +
+                         "): noise, leakage or nonlinearity; the estimates are less reliable");
+  }
+  return fe;
+}
 
-  // ---- The recommendation: the fit, else the best half-power estimate.
-  const Estimate* rec = nullptr;
+// The recommendation: the fit, else the best half-power estimate; with nothing fully valid,
+// the fit when it produced numbers (with the warnings the checks gave). Null: none.
+const Estimate* recommend(const std::vector<Estimate>& estimates) {
   for (const char* method : {"frf_fit", "half_power_exact", "half_power"}) {
-    for (const Estimate& e : id.estimates) {
+    for (const Estimate& e : estimates) {
       if (e.method == method && e.valid && std::isfinite(e.natural_frequency_hz) &&
           std::isfinite(e.damping_ratio)) {
-        rec = &e;
-        break;
+        return &e;
       }
     }
-    if (rec) break;
   }
-  if (!rec) {
-    // Nothing fully valid: the fit, when it produced numbers, with the warnings above.
-    for (const Estimate& e : id.estimates)
-      if (e.method == "frf_fit" && std::isfinite(e.natural_frequency_hz) &&
-          std::isfinite(e.damping_ratio))
-        rec = &e;
+  const Estimate* rec = nullptr;
+  for (const Estimate& e : estimates)
+    if (e.method == "frf_fit" && std::isfinite(e.natural_frequency_hz) &&
+        std::isfinite(e.damping_ratio))
+      rec = &e;
+  return rec;
+}
+
+// The data and the fitted model over the band, for plots.
+void frf_curves(const FrfLines& lines, const FrfBand& band, const FrfFitStage& st, Curves& curves) {
+  const FrfRecord& frf = *lines.frf;
+  const std::size_t used = band.size();
+  const std::span<const double> f_band = std::span<const double>(frf.frequency_hz).subspan(band.first, used);
+  const std::span<const Complex> h_band = std::span<const Complex>(frf.response).subspan(band.first, used);
+  curves.x.assign(f_band.begin(), f_band.end());
+  std::vector<Complex> model_values;
+  if (st.fit) model_values = evaluate_frf_fit(*st.fit, f_band);
+  for (std::size_t j = 0; j < used; ++j) {
+    if (frf.has_phase) {
+      curves.data.push_back(h_band[j].real());
+      curves.data_imag.push_back(h_band[j].imag());
+    } else {
+      curves.data.push_back(lines.magnitude[band.first + j]);
+    }
+    if (st.fit) {
+      curves.fit.push_back(model_values[j].real());
+      if (frf.has_phase) curves.fit_imag.push_back(model_values[j].imag());
+    }
   }
+}
+
+std::string frf_report(const FrfRecord& frf, const Identification& id, const FrfStart& start,
+                       const FrfFitStage& st, std::size_t used) {
+  std::string report = "FRF '" + frf.name + "' (" + id.model + "), " + std::to_string(used) +
+                       " lines in " + num(id.band->low_hz) + "-" + num(id.band->high_hz) +
+                       " Hz: f_n = " + num(id.recommended.natural_frequency_hz, 7) + " Hz";
+  if (std::isfinite(id.recommended.natural_frequency_hz_std))
+    report += " +- " + num(id.recommended.natural_frequency_hz_std, 2);
+  report += ", zeta = " + num(id.recommended.damping_ratio, 5);
+  if (std::isfinite(id.recommended.damping_ratio_std))
+    report += " +- " + num(id.recommended.damping_ratio_std, 2);
+  report += " (" + id.recommended.method + ")";
+  if (const auto& hp = start.half_power)
+    report += "; half-power: f_peak = " + num(hp->peak.frequency_hz, 7) +
+              " Hz, zeta = " + num(hp->damping_ratio_approx, 4) + " (eq. 105), " +
+              num(hp->damping_ratio_exact, 4) + " (exact)";
+  if (st.fit) report += "; fit R^2 = " + num(st.fit->r_squared, 4);
+  return report;
+}
+
+// identify_frf with the automatic band chosen by `how`. `band_suspect` says whether the band
+// failed: an error for |H| largest at its edge, or for a fit that explains too little of it;
+// or an identification whose fitted f_n lies outside it.
+Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOptions& options,
+                                         AutoBand how, bool& band_suspect) {
+  band_suspect = false;
+  const Expected<FrfLines> lines = frf_lines(frf, options);
+  if (!lines) return std::unexpected(lines.error());
+  Identification id;
+  id.kind = "frf";
+  id.source = frf.source;
+  id.channel = frf.name;
+  id.model = std::string(to_string(options.model));
+  id.samples = frf.size();
+  id.mass_kg = options.mass_kg;
+
+  // The band (THEORY.md section 5: the resonance and its surroundings).
+  const Expected<FrfBand> band = frf_band(*lines, options, how);
+  if (!band) return std::unexpected(band.error());
+  id.band = band->band;
+  id.samples_used = band->size();
+  // Peak picking and the half-power band (eq. 105 and its exact inversion per shape).
+  const Expected<FrfStart> start = frf_start(*lines, *band, options, id, band_suspect);
+  if (!start) return std::unexpected(start.error());
+  // The fit of G shape(f / f_n; zeta) (THEORY.md section 4), and is there a resonance at all.
+  const FrfFitStage st = frf_fit_stage(*lines, *band, *start, options, id.warnings);
+  if (st.fit) {
+    if (Expected<void> ok = resonance_test(*lines, *band, *st.fit, options); !ok) {
+      band_suspect = true;
+      return std::unexpected(ok.error());
+    }
+  }
+  if (st.fit) {
+    id.fit = detail::fit_quality(*st.fit);
+    id.estimates.push_back(frf_fit_estimate(*lines, *band, st, id.warnings, band_suspect));
+  } else {
+    Estimate fe = make_estimate("frf_fit", kNaN, kNaN);
+    fe.valid = false;
+    fe.note = st.fit.error().message;
+    id.warnings.push_back("the FRF fit failed: " + st.fit.error().message);
+    id.estimates.push_back(fe);
+  }
+
+  // The recommendation: the fit, else the best half-power estimate.
+  const Estimate* rec = recommend(id.estimates);
   if (!rec)
     return make_error(ErrorCode::kNotIdentifiable,
-                      "no estimator identified the resonance near " + num(peak.frequency_hz) +
-                          " Hz" + (fit ? "" : ": " + fit.error().message),
-                      src);
+                      "no estimator identified the resonance near " + num(start->peak.frequency_hz) +
+                          " Hz" + (st.fit ? "" : ": " + st.fit.error().message),
+                      frf.source);
   if (rec->method != "frf_fit")
-    id.warnings.push_back("recommending the " + rec->method +
-                          " estimate: the FRF fit is not usable");
+    id.warnings.push_back("recommending the " + rec->method + " estimate: the FRF fit is not usable");
   id.recommended = *rec;
-
   if (options.mass_kg && std::isfinite(id.recommended.natural_frequency_hz))
     id.physical = physical_parameters(*options.mass_kg, id.recommended.natural_frequency_hz,
                                       id.recommended.damping_ratio);
-
-  if (options.keep_curves) {
-    id.curves.x.assign(f_band.begin(), f_band.end());
-    std::vector<Complex> model_values;
-    if (fit) model_values = evaluate_frf_fit(*fit, f_band);
-    for (std::size_t j = 0; j < used; ++j) {
-      if (frf.has_phase) {
-        id.curves.data.push_back(h_band[j].real());
-        id.curves.data_imag.push_back(h_band[j].imag());
-      } else {
-        id.curves.data.push_back(mag[first + j]);
-      }
-      if (fit) {
-        id.curves.fit.push_back(model_values[j].real());
-        if (frf.has_phase) id.curves.fit_imag.push_back(model_values[j].imag());
-      }
-    }
-  }
-
-  id.report = "FRF '" + frf.name + "' (" + model_name + "), " + std::to_string(used) +
-              " lines in " + num(id.band->low_hz) + "-" + num(id.band->high_hz) +
-              " Hz: f_n = " + num(id.recommended.natural_frequency_hz, 7) + " Hz";
-  if (std::isfinite(id.recommended.natural_frequency_hz_std))
-    id.report += " +- " + num(id.recommended.natural_frequency_hz_std, 2);
-  id.report += ", zeta = " + num(id.recommended.damping_ratio, 5);
-  if (std::isfinite(id.recommended.damping_ratio_std))
-    id.report += " +- " + num(id.recommended.damping_ratio_std, 2);
-  id.report += " (" + id.recommended.method + ")";
-  if (hp)
-    id.report += "; half-power: f_peak = " + num(hp->peak.frequency_hz, 7) +
-                 " Hz, zeta = " + num(hp->damping_ratio_approx, 4) + " (eq. 105), " +
-                 num(hp->damping_ratio_exact, 4) + " (exact)";
-  if (fit) id.report += "; fit R^2 = " + num(fit->r_squared, 4);
+  if (options.keep_curves) frf_curves(*lines, *band, st, id.curves);
+  id.report = frf_report(frf, id, *start, st, band->size());
   return id;
 }
 
 }  // namespace
 
 Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOptions& options) {
+  using detail::AutoBand;
   bool band_suspect = false;
   auto id = identify_frf_in(frf, options, AutoBand::kHighestLine, band_suspect);
   if (options.band || !band_suspect) return id;
