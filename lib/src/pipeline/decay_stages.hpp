@@ -31,9 +31,9 @@ namespace sdofid::detail {
 
 /// The fewest samples a free decay is analysed from (and the least a window keeps, times 4).
 inline constexpr std::size_t kMinDecaySamples = 16;
-/// The size of the subsets the start-value scans, the profile interval and the drift check fit
-/// (and of the decay fit's own Ceres subset, see fit_free_decay): 2^12 samples, measured in
-/// bench/RESULTS.md (speed) to cost a few ms while keeping the estimate's precision.
+/// The size of the subsets the start-value scans, the profile interval and the drift check fit:
+/// 2^12 samples, the size of the decay fit's own Ceres subset (kDirectFitSamples in
+/// decay_fit.cpp), so that each costs about one direct fit, O(1) for long records.
 inline constexpr std::size_t kProfileSubsetSamples = std::size_t{1} << 12;
 /// The most samples a spectrum of the decay is taken from (the first look and the residual's):
 /// 2^16, enough to find modes and the noise floor, O(1) for long records.

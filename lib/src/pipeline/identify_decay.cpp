@@ -256,7 +256,7 @@ constexpr double kIsolateBelowSnr = 30.0;
 constexpr double kIsolateLow = 0.6, kIsolateHigh = 1.4, kIsolateEdge = 0.2;
 // The band-pass filter of a user band: transition width a tenth of the band.
 constexpr double kBandEdge = 0.1;
-// Peak detector hysteresis: 3 noise std (spurious crossings at 1e-3); peaks below 2
+// Peak detector hysteresis: 3 noise std (a noise excursion beyond it: 2.7e-3); peaks below 2
 // hysteresis are biased upwards by noise (THEORY.md section 7) and dropped.
 constexpr double kHysteresisSigmas = 3.0, kKeepPeakHysteresis = 2.0;
 // The window ends where the slowest envelope the peaks allow (the regression's delta less 2
