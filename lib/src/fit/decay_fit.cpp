@@ -11,6 +11,7 @@
 #include <system_error>
 #include <thread>
 
+#include "fit/ceres_support.hpp"
 #include "sdofid/model/oscillator.hpp"
 
 namespace sdofid {
@@ -469,18 +470,16 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
       problem.SetParameterUpperBound(p.data(), b + 1, std::log(1e3));
     }
 
-    ceres::Solver::Options so;
-    so.minimizer_type = ceres::TRUST_REGION;
-    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    detail::SolverSettings so;
     // The LM step from the normal equations of a few Jacobi-scaled columns (kept well
     // conditioned by the damping), cheaper than a QR of the N x P Jacobian (about 0.1 ms of a
     // 1 ms fit on 4096 samples); the optimum is the cost's, not the linear solver's.
-    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = options.max_iterations;
+    so.linear_solver = ceres::DENSE_NORMAL_CHOLESKY;
+    so.max_iterations = options.max_iterations;
     // With bounds, Ceres by default follows every trust-region step with a projected line
     // search, which costs one more Jacobian a step; the bounds above are far from the optimum
     // (and the box projection of the step still holds them), so the step is taken as it is.
-    so.max_num_line_search_step_size_iterations = 0;
+    so.max_line_search_iterations = 0;
     so.function_tolerance = options.function_tolerance;
     so.gradient_tolerance = 1e-16;
     so.parameter_tolerance = 1e-14;
@@ -489,10 +488,7 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
       so.function_tolerance = std::max(so.function_tolerance, 1e-9);
       so.parameter_tolerance = 1e-9;
     }
-    so.logging_type = ceres::SILENT;
-    so.minimizer_progress_to_stdout = false;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
+    const ceres::Solver::Summary summary = detail::solve(problem, so);
 
     r.converged = summary.termination_type == ceres::CONVERGENCE;
     r.termination = summary.message;
@@ -531,12 +527,10 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
       po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
       ceres::Problem compressed(po);
       compressed.AddResidualBlock(new CompressedCost(root, p_hat), nullptr, p_hat.data());
-      ceres::Covariance::Options co;
-      co.algorithm_type = ceres::DENSE_SVD;
-      co.null_space_rank = -1;  // pseudo-inverse: a nuisance direction that is not identified
-      ceres::Covariance covariance(co);
+      // Pseudo-inverse: a nuisance direction that is not identified.
+      ceres::Covariance covariance(detail::covariance_options(-1));
       std::vector<std::pair<const double*, const double*>> blocks{{p_hat.data(), p_hat.data()}};
-      if (covariance.Compute(blocks, &compressed)) {
+      if (detail::compute_covariance(covariance, blocks, compressed)) {
         covariance.GetCovarianceBlock(p_hat.data(), p_hat.data(), cov.data());
         r.covariance_ok = true;
       }
@@ -548,10 +542,11 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
   mean /= static_cast<double>(n);
   double sst = 0.0;
   for (double v : x) sst += (v - mean) * (v - mean);
-  r.r_squared = sst > 0.0 ? 1.0 - rss / sst : 0.0;
-  r.nrmse = sst > 0.0 ? std::sqrt(rss / sst) : 0.0;
   const double dof = static_cast<double>(n - np);
-  r.residual_rms = std::sqrt(rss / dof);
+  const detail::QualityNumbers q = detail::quality_numbers(rss, sst, dof, 0.0);
+  r.r_squared = q.r_squared;
+  r.nrmse = q.nrmse;
+  r.residual_rms = q.residual_rms;
   // The variance scale: (J^T J)^-1 times the residual variance RSS / (N - p).
   const double s2 = rss / dof;
   auto mode_fit = [&](int m) {

@@ -415,19 +415,9 @@ Expected<FrfFitResult> fit_frf(std::span<const double> frequency_hz,
   problem.SetParameterLowerBound(theta.data(), 1, std::log(kMinDamping));
   problem.SetParameterUpperBound(theta.data(), 1, std::log(kMaxDamping));
 
-  ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = std::max(1, options.max_iterations);
-  so.function_tolerance = 1e-15;
-  so.parameter_tolerance = 1e-14;
-  so.gradient_tolerance = 1e-20;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  detail::SolverSettings settings;  // the defaults: DENSE_QR, tolerances 1e-15 / 1e-14 / 1e-20
+  settings.max_iterations = std::max(1, options.max_iterations);
+  const ceres::Solver::Summary summary = detail::solve(problem, settings);
 
   FrfFitResult r;
   r.model = d.model;
@@ -444,7 +434,7 @@ Expected<FrfFitResult> fit_frf(std::span<const double> frequency_hz,
   if (d.lower) r.lower_residual = Complex(lower[0], lower[1]) * d.scale;
   r.converged = summary.termination_type == ceres::CONVERGENCE;
   r.termination = summary.message;
-  r.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+  r.iterations = detail::iterations(summary);
   r.residuals = residual_count;
   r.parameters = params;
   r.weighted_cost = summary.final_cost;
@@ -452,11 +442,7 @@ Expected<FrfFitResult> fit_frf(std::span<const double> frequency_hz,
   // Standard errors: Ceres covariance (J^T J)^-1 times the residual variance 2 cost / (m - p).
   const double s2 = 2.0 * summary.final_cost / static_cast<double>(residual_count - params);
   {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;
-    co.min_reciprocal_condition_number = 1e-14;
-    ceres::Covariance covariance(co);
+    ceres::Covariance covariance(detail::covariance_options(-1));  // pseudo-inverse
     std::vector<std::pair<const double*, const double*>> pairs = {{theta.data(), theta.data()},
                                                                   {gain.data(), gain.data()}};
     if (detail::compute_covariance(covariance, pairs, problem, summary)) {
@@ -504,9 +490,11 @@ Expected<FrfFitResult> fit_frf(std::span<const double> frequency_hz,
     ss_res += std::norm(m - y);
     ss_tot += std::norm(y - mean * d.scale);
   }
-  r.r_squared = ss_tot > 0.0 ? 1.0 - ss_res / ss_tot : kNan;
-  r.nrmse = ss_tot > 0.0 ? std::sqrt(ss_res / ss_tot) : kNan;
-  r.residual_rms = std::sqrt(ss_res / static_cast<double>(residual_count - params));
+  const detail::QualityNumbers q =
+      detail::quality_numbers(ss_res, ss_tot, static_cast<double>(residual_count - params), kNan);
+  r.r_squared = q.r_squared;
+  r.nrmse = q.nrmse;
+  r.residual_rms = q.residual_rms;
   return r;
 }
 

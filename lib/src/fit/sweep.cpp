@@ -725,18 +725,14 @@ Expected<SweepFitResult> fit_sweep(std::span<const double> input, std::span<cons
   problem.SetParameterUpperBound(x.data(), 0, std::numbers::pi * sample_rate_hz / scale[0]);
   problem.SetParameterLowerBound(x.data(), 1, 0.0);
 
-  ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = std::max(1, options.max_iterations);
-  so.function_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-12;
-  so.gradient_tolerance = 1e-16;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  detail::SolverSettings settings;
+  settings.max_iterations = std::max(1, options.max_iterations);
+  // Looser than the FRF fit's: each evaluation simulates the whole record, and the scaled
+  // parameters' optimum is settled to far below its standard error at 1e-12.
+  settings.function_tolerance = 1e-14;
+  settings.parameter_tolerance = 1e-12;
+  settings.gradient_tolerance = 1e-16;
+  const ceres::Solver::Summary summary = detail::solve(problem, settings);
 
   SweepFitResult r;
   const Params best = cost->full(x.data());
@@ -748,7 +744,7 @@ Expected<SweepFitResult> fit_sweep(std::span<const double> input, std::span<cons
   r.fitted.initial_state = {best[kQ0], best[kV0]};
   r.quality.converged = summary.termination_type == ceres::CONVERGENCE;
   r.quality.termination = summary.message;
-  r.quality.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+  r.quality.iterations = detail::iterations(summary);
   r.quality.residuals = n;
   r.quality.parameters = np;
 
@@ -763,16 +759,14 @@ Expected<SweepFitResult> fit_sweep(std::span<const double> input, std::span<cons
     ss_tot += (output[k] - mean_y) * (output[k] - mean_y);
   }
   const double dof = static_cast<double>(n - np);
-  r.quality.r_squared = ss_tot > 0.0 ? 1.0 - ss_res / ss_tot : kNaN;
-  r.quality.nrmse = ss_tot > 0.0 ? std::sqrt(ss_res / ss_tot) : kNaN;
-  r.quality.residual_rms = std::sqrt(ss_res / dof);
+  const detail::QualityNumbers q = detail::quality_numbers(ss_res, ss_tot, dof, kNaN);
+  r.quality.r_squared = q.r_squared;
+  r.quality.nrmse = q.nrmse;
+  r.quality.residual_rms = q.residual_rms;
 
   // Standard errors: s^2 (J^T J)^-1 with s^2 = RSS / (N - p) (ceres::Covariance gives (J^T J)^-1 of
   // the scaled parameters).
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.num_threads = 1;
-  ceres::Covariance covariance(co);
+  ceres::Covariance covariance(detail::covariance_options(0));  // refuses a singular J^T J
   std::vector<std::pair<const double*, const double*>> blocks{{x.data(), x.data()}};
   if (detail::compute_covariance(covariance, blocks, problem, summary)) {
     std::vector<double> c(np * np);
