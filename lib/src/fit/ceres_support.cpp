@@ -1,9 +1,19 @@
 #include "fit/ceres_support.hpp"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 namespace sdofid::detail {
+
+void quiet_solver_logging() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (!google::IsGoogleLoggingInitialized()) FLAGS_minloglevel = google::GLOG_FATAL;
+  });
+}
 
 ceres::Solver::Options solver_options(const SolverSettings& settings) {
   ceres::Solver::Options so;
@@ -24,6 +34,7 @@ ceres::Solver::Options solver_options(const SolverSettings& settings) {
 }
 
 ceres::Solver::Summary solve(ceres::Problem& problem, const SolverSettings& settings) {
+  quiet_solver_logging();
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options(settings), &problem, &summary);
   return summary;
@@ -62,12 +73,14 @@ ceres::Covariance::Options covariance_options(int null_space_rank) {
 bool compute_covariance(ceres::Covariance& covariance,
                         const std::vector<std::pair<const double*, const double*>>& blocks,
                         ceres::Problem& problem, const ceres::Solver::Summary& summary) {
+  quiet_solver_logging();  // no "near singular" line on stderr
   return covariance_is_computable(problem, summary) && covariance.Compute(blocks, &problem);
 }
 
 bool compute_covariance(ceres::Covariance& covariance,
                         const std::vector<std::pair<const double*, const double*>>& blocks,
                         ceres::Problem& problem) {
+  quiet_solver_logging();  // no "near singular" line on stderr
   return evaluates_finite(problem) && covariance.Compute(blocks, &problem);
 }
 

@@ -1,6 +1,7 @@
 // Private: the one fit infrastructure every Ceres fit of the library shares around the solver
 // (the time-series fit fit_free_decay, the FRF fit fit_frf, the sweep fit fit_sweep):
 //   SolverSettings -> solve            the Levenberg-Marquardt solve, options set in one place
+//                                      (glog silenced where the host has not initialised it)
 //   compute_covariance                 (J^T J)^-1 only after a usable solve whose residuals and
 //                                      Jacobian evaluate finite (THEORY.md section 7: the
 //                                      covariance of a least-squares estimate is (J^T J)^-1 at
@@ -38,8 +39,15 @@ struct SolverSettings {
 /// The ceres::Solver::Options of `settings`.
 ceres::Solver::Options solver_options(const SolverSettings& settings);
 
-/// ceres::Solve of `problem` with solver_options(settings).
+/// ceres::Solve of `problem` with solver_options(settings), the solver's logging silenced first
+/// (quiet_solver_logging): every Ceres fit of the library solves through here.
 ceres::Solver::Summary solve(ceres::Problem& problem, const SolverSettings& settings);
+
+/// Ceres logs through glog, which (not initialised by the host program) writes warnings such as
+/// "Covariance matrix is near singular" straight to stderr. The library reports what matters in
+/// its own warnings, so where the host has not initialised glog, its threshold is raised to
+/// FATAL once per process; a host that initialised glog keeps its own settings.
+void quiet_solver_logging();
 
 /// True when a covariance may be computed at the problem's current parameters: the solve did
 /// not fail (ceres::FAILURE means Ceres gave up, e.g. on a residual or Jacobian it could not
