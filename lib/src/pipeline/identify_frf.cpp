@@ -739,7 +739,7 @@ Estimate frf_fit_estimate(const FrfLines& lines, const FrfBand& band, const FrfF
                          "unresolved peak); finer lines are needed to trust it");
   }
   if (frf.has_phase && fe.valid && r.r_squared > kPhaseCheckRSquared) {
-    phase_warning(*st.options.model, wrap_deg(std::isfinite(st.free_phase_deg)
+    phase_warning(st.options.model, wrap_deg(std::isfinite(st.free_phase_deg)
                                         ? st.free_phase_deg
                                         : std::arg(r.gain) * 180.0 / std::numbers::pi),
                   warnings);
