@@ -397,158 +397,114 @@ double profile_rss(std::span<const double> time_s, std::span<const double> x,
   return solve_linear(make_grid(time_s), x, layout, p);
 }
 
-Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::span<const double> x,
-                                        const DecayFitOptions& options) {
-  const std::size_t n = x.size();
-  const Layout layout{1 + static_cast<int>(options.extra_modes.size()), options.fit_drift};
-  const auto np = static_cast<std::size_t>(layout.size());
-  if (time_s.size() != n || n < np + 3) {
-    return make_error(ErrorCode::kNotIdentifiable,
-                      "too few samples for the free-decay fit (" + std::to_string(n) + ")");
-  }
-  auto valid_guess = [](const ModeGuess& g) {
-    return g.natural_frequency_hz > 0.0 && g.damping_ratio > 0.0 &&
-           std::isfinite(g.natural_frequency_hz) && std::isfinite(g.damping_ratio);
-  };
-  if (!valid_guess(options.initial)) {
-    return make_error(ErrorCode::kInvalidArgument, "the fit needs a positive initial f_n and zeta");
-  }
-  for (const auto& g : options.extra_modes) {
-    if (!valid_guess(g)) return make_error(ErrorCode::kInvalidArgument, "bad extra-mode guess");
-  }
+namespace {
 
-  DecayFitResult r;
-  r.start_time_s = time_s[0];
-  const Grid grid = make_grid(time_s);
+// The fit's bounds: every mode within two decades of its start, zeta in [1e-8, 1e3]: the model
+// is finite there, and a fit that runs into a bound is reported as such.
+constexpr double kFrequencyRange = 100.0, kMinZeta = 1e-8, kMaxZeta = 1e3;
 
-  std::vector<double> p(np, 0.0);
-  for (int m = 0; m < layout.modes; ++m) {
-    const ModeGuess& g = m == 0 ? options.initial : options.extra_modes[static_cast<std::size_t>(m - 1)];
-    p[kPerMode * m] = std::log(kTwoPi * g.natural_frequency_hz);
-    p[kPerMode * m + 1] = std::log(g.damping_ratio);
-  }
-  // Long records: Ceres works on an evenly strided subset (its Jacobian would otherwise cost
-  // 8 P bytes a sample), then Gauss-Newton steps on the whole record, one streaming pass each,
-  // polish the estimate to the full-data optimum. The subset keeps >= 4 samples per period.
+// The evenly strided subset Ceres works on for long records (its Jacobian would otherwise cost
+// 8 P bytes a sample); it keeps >= 4 samples per period. Stride 1: no subset.
+struct Subset {
   std::size_t stride = 1;
+  std::vector<double> t, x;
+};
+
+Subset fit_subset(std::span<const double> time_s, std::span<const double> x, const Grid& grid,
+                  const DecayFitOptions& options) {
+  const std::size_t n = x.size();
+  Subset s;
   if (n > kDirectFitSamples && !options.gauss_newton_only) {
     const double fs = static_cast<double>(n - 1) / std::max(grid.tau(n - 1), 1e-300);
     double f_max = options.initial.natural_frequency_hz;
     for (const auto& g : options.extra_modes) f_max = std::max(f_max, g.natural_frequency_hz);
     const auto alias_limit = static_cast<std::size_t>(std::max(1.0, std::floor(fs / (4.0 * f_max))));
-    stride = std::min((n + kDirectFitSamples - 1) / kDirectFitSamples, alias_limit);
+    s.stride = std::min((n + kDirectFitSamples - 1) / kDirectFitSamples, alias_limit);
   }
-  std::vector<double> t_s, x_s;
+  if (s.stride > 1) {
+    s.t.reserve(n / s.stride + 1);
+    s.x.reserve(n / s.stride + 1);
+    for (std::size_t i = 0; i < n; i += s.stride) {
+      s.t.push_back(time_s[i]);
+      s.x.push_back(x[i]);
+    }
+  }
+  return s;
+}
+
+// Ceres' Levenberg-Marquardt on (the subset of) the record from p; returns 2 x its final cost.
+double ceres_fit(const Grid& grid_fit, std::span<const double> x_fit, const Layout& layout,
+                 std::size_t stride, const DecayFitOptions& options, std::vector<double>& p,
+                 DecayFitResult& r) {
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  problem.AddResidualBlock(new DecayCost(grid_fit, x_fit, layout), nullptr, p.data());
+  for (int m = 0; m < layout.modes; ++m) {
+    const int b = kPerMode * m;
+    problem.SetParameterLowerBound(p.data(), b, p[static_cast<std::size_t>(b)] - std::log(kFrequencyRange));
+    problem.SetParameterUpperBound(p.data(), b, p[static_cast<std::size_t>(b)] + std::log(kFrequencyRange));
+    problem.SetParameterLowerBound(p.data(), b + 1, std::log(kMinZeta));
+    problem.SetParameterUpperBound(p.data(), b + 1, std::log(kMaxZeta));
+  }
+  detail::SolverSettings so;
+  // The LM step from the normal equations of a few Jacobi-scaled columns (kept well
+  // conditioned by the damping), cheaper than a QR of the N x P Jacobian (about 0.1 ms of a
+  // 1 ms fit on 4096 samples); the optimum is the cost's, not the linear solver's.
+  so.linear_solver = ceres::DENSE_NORMAL_CHOLESKY;
+  so.max_iterations = options.max_iterations;
+  // With bounds, Ceres by default follows every trust-region step with a projected line
+  // search, which costs one more Jacobian a step; the bounds above are far from the optimum
+  // (and the box projection of the step still holds them), so the step is taken as it is.
+  so.max_line_search_iterations = 0;
+  so.function_tolerance = options.function_tolerance;
+  so.gradient_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
   if (stride > 1) {
-    t_s.reserve(n / stride + 1);
-    x_s.reserve(n / stride + 1);
-    for (std::size_t i = 0; i < n; i += stride) {
-      t_s.push_back(time_s[i]);
-      x_s.push_back(x[i]);
-    }
+    // The subset's optimum is only the start of the polish on all samples: a few iterations do.
+    so.function_tolerance = std::max(so.function_tolerance, 1e-9);
+    so.parameter_tolerance = 1e-9;
   }
-  Grid grid_fit = grid;
-  if (stride > 1) grid_fit = Grid{t_s, grid.dt * static_cast<double>(stride)};
-  const std::span<const double> x_fit = stride > 1 ? std::span<const double>(x_s) : x;
-  solve_linear(grid_fit, x_fit, layout, p);
+  const ceres::Solver::Summary summary = detail::solve(problem, so);
+  r.converged = summary.termination_type == ceres::CONVERGENCE;
+  r.termination = summary.message;
+  r.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  return 2.0 * summary.final_cost;
+}
 
-  r.residuals = n;
-  r.parameters = np;
-  double rss = 0.0;
-  if (!options.gauss_newton_only) {
-    ceres::Problem::Options problem_options;
-    problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-    ceres::Problem problem(problem_options);
-    problem.AddResidualBlock(new DecayCost(grid_fit, x_fit, layout), nullptr, p.data());
-    // Keep every mode within two decades of its start and zeta in [1e-8, 1e3]: the model is
-    // finite there, and a fit that runs into a bound is reported as such.
-    for (int m = 0; m < layout.modes; ++m) {
-      const int b = kPerMode * m;
-      problem.SetParameterLowerBound(p.data(), b, p[static_cast<std::size_t>(b)] - std::log(100.0));
-      problem.SetParameterUpperBound(p.data(), b, p[static_cast<std::size_t>(b)] + std::log(100.0));
-      problem.SetParameterLowerBound(p.data(), b + 1, std::log(1e-8));
-      problem.SetParameterUpperBound(p.data(), b + 1, std::log(1e3));
-    }
-
-    detail::SolverSettings so;
-    // The LM step from the normal equations of a few Jacobi-scaled columns (kept well
-    // conditioned by the damping), cheaper than a QR of the N x P Jacobian (about 0.1 ms of a
-    // 1 ms fit on 4096 samples); the optimum is the cost's, not the linear solver's.
-    so.linear_solver = ceres::DENSE_NORMAL_CHOLESKY;
-    so.max_iterations = options.max_iterations;
-    // With bounds, Ceres by default follows every trust-region step with a projected line
-    // search, which costs one more Jacobian a step; the bounds above are far from the optimum
-    // (and the box projection of the step still holds them), so the step is taken as it is.
-    so.max_line_search_iterations = 0;
-    so.function_tolerance = options.function_tolerance;
-    so.gradient_tolerance = 1e-16;
-    so.parameter_tolerance = 1e-14;
-    if (stride > 1) {
-      // The subset's optimum is only the start of the polish on all samples: a few iterations do.
-      so.function_tolerance = std::max(so.function_tolerance, 1e-9);
-      so.parameter_tolerance = 1e-9;
-    }
-    const ceres::Solver::Summary summary = detail::solve(problem, so);
-
-    r.converged = summary.termination_type == ceres::CONVERGENCE;
-    r.termination = summary.message;
-    r.iterations = static_cast<int>(summary.iterations.size()) - 1;
-    rss = 2.0 * summary.final_cost;
-  }
-
+// Standard errors: ceres::Covariance of the linearised problem compressed to P residuals
+// R (p - p_hat) with R^T R = J^T J (R = Lambda^1/2 V^T from J^T J's eigenvectors): the same
+// pseudo-inverse (J^T J)^+ as the full Jacobian's (its singular values are R's), at O(P^3)
+// instead of an SVD of the N x P Jacobian. NaN (and covariance_ok false) where it fails.
+std::vector<double> compressed_covariance(const NormalEquations& ne, const std::vector<double>& p,
+                                          DecayFitResult& r) {
+  const std::size_t np = p.size();
   std::vector<double> cov(np * np, std::numeric_limits<double>::quiet_NaN());
-  // The normal equations on all samples at p: the polish's start, and the standard errors.
-  NormalEquations ne = accumulate(grid, x, layout, p);
-  if (options.gauss_newton_only) {
-    const GaussNewton gn = gauss_newton(grid, x, layout, p, ne);
-    rss = ne.rss;
-    r.converged = gn.settled;
-    r.iterations = gn.steps;
-    r.termination = "Gauss-Newton from the start on all " + std::to_string(n) + " samples: " +
-                    (gn.settled ? "the remaining step is below 1 % of a standard error."
-                                : "not settled in " + std::to_string(gn.steps) + " steps.");
-  } else if (stride > 1) {
-    gauss_newton(grid, x, layout, p, ne);
-    rss = ne.rss;
-    r.termination += " Then Gauss-Newton on all " + std::to_string(n) +
-                     " samples (Ceres fitted every " + std::to_string(stride) + "th).";
+  if (!ne.jtj.allFinite()) return cov;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(ne.jtj);
+  if (eig.info() != Eigen::Success) return cov;
+  const Eigen::MatrixXd root =
+      eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
+  std::vector<double> p_hat = p;
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem compressed(po);
+  compressed.AddResidualBlock(new CompressedCost(root, p_hat), nullptr, p_hat.data());
+  // Pseudo-inverse: a nuisance direction that is not identified.
+  ceres::Covariance covariance(detail::covariance_options(-1));
+  std::vector<std::pair<const double*, const double*>> blocks{{p_hat.data(), p_hat.data()}};
+  if (detail::compute_covariance(covariance, blocks, compressed)) {
+    covariance.GetCovarianceBlock(p_hat.data(), p_hat.data(), cov.data());
+    r.covariance_ok = true;
   }
-  // Standard errors: ceres::Covariance of the linearised problem compressed to P residuals
-  // R (p - p_hat) with R^T R = J^T J (R = Lambda^1/2 V^T from J^T J's eigenvectors): the same
-  // pseudo-inverse (J^T J)^+ as the full Jacobian's (its singular values are R's), at O(P^3)
-  // instead of an SVD of the N x P Jacobian.
-  if (ne.jtj.allFinite()) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(ne.jtj);
-    if (eig.info() == Eigen::Success) {
-      const Eigen::MatrixXd root =
-          eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
-      std::vector<double> p_hat = p;
-      ceres::Problem::Options po;
-      po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-      ceres::Problem compressed(po);
-      compressed.AddResidualBlock(new CompressedCost(root, p_hat), nullptr, p_hat.data());
-      // Pseudo-inverse: a nuisance direction that is not identified.
-      ceres::Covariance covariance(detail::covariance_options(-1));
-      std::vector<std::pair<const double*, const double*>> blocks{{p_hat.data(), p_hat.data()}};
-      if (detail::compute_covariance(covariance, blocks, compressed)) {
-        covariance.GetCovarianceBlock(p_hat.data(), p_hat.data(), cov.data());
-        r.covariance_ok = true;
-      }
-    }
-  }
+  return cov;
+}
 
-  double mean = 0.0;
-  for (double v : x) mean += v;
-  mean /= static_cast<double>(n);
-  double sst = 0.0;
-  for (double v : x) sst += (v - mean) * (v - mean);
-  const double dof = static_cast<double>(n - np);
-  const detail::QualityNumbers q = detail::quality_numbers(rss, sst, dof, 0.0);
-  r.r_squared = q.r_squared;
-  r.nrmse = q.nrmse;
-  r.residual_rms = q.residual_rms;
-  // The variance scale: (J^T J)^-1 times the residual variance RSS / (N - p).
-  const double s2 = rss / dof;
+// The fitted modes, offset and drift with their standard errors (covariance `cov` of the
+// parameters times the residual variance s2).
+void fitted_parameters(const std::vector<double>& p, const std::vector<double>& cov, double s2,
+                       const Layout& layout, DecayFitResult& r) {
+  const std::size_t np = p.size();
   auto mode_fit = [&](int m) {
     const auto base = static_cast<std::size_t>(kPerMode * m);
     ModeFit f;
@@ -570,6 +526,88 @@ Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::spa
   }
   r.offset = p[static_cast<std::size_t>(layout.offset_index())];
   if (layout.drift) r.drift_per_s = p[static_cast<std::size_t>(layout.offset_index() + 1)];
+}
+
+// The fit's checks: enough samples, positive finite starts.
+Expected<void> check_decay_fit(std::span<const double> time_s, std::size_t n, std::size_t np,
+                               const DecayFitOptions& options) {
+  if (time_s.size() != n || n < np + 3) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "too few samples for the free-decay fit (" + std::to_string(n) + ")");
+  }
+  auto valid_guess = [](const ModeGuess& g) {
+    return g.natural_frequency_hz > 0.0 && g.damping_ratio > 0.0 &&
+           std::isfinite(g.natural_frequency_hz) && std::isfinite(g.damping_ratio);
+  };
+  if (!valid_guess(options.initial)) {
+    return make_error(ErrorCode::kInvalidArgument, "the fit needs a positive initial f_n and zeta");
+  }
+  for (const auto& g : options.extra_modes) {
+    if (!valid_guess(g)) return make_error(ErrorCode::kInvalidArgument, "bad extra-mode guess");
+  }
+  return {};
+}
+
+}  // namespace
+
+Expected<DecayFitResult> fit_free_decay(std::span<const double> time_s, std::span<const double> x,
+                                        const DecayFitOptions& options) {
+  const std::size_t n = x.size();
+  const Layout layout{1 + static_cast<int>(options.extra_modes.size()), options.fit_drift};
+  const auto np = static_cast<std::size_t>(layout.size());
+  if (Expected<void> ok = check_decay_fit(time_s, n, np, options); !ok) {
+    return std::unexpected(ok.error());
+  }
+  DecayFitResult r;
+  r.start_time_s = time_s[0];
+  const Grid grid = make_grid(time_s);
+  std::vector<double> p(np, 0.0);
+  for (int m = 0; m < layout.modes; ++m) {
+    const ModeGuess& g = m == 0 ? options.initial : options.extra_modes[static_cast<std::size_t>(m - 1)];
+    p[kPerMode * m] = std::log(kTwoPi * g.natural_frequency_hz);
+    p[kPerMode * m + 1] = std::log(g.damping_ratio);
+  }
+  // Long records: Ceres works on an evenly strided subset, then Gauss-Newton steps on the whole
+  // record, one streaming pass each, polish the estimate to the full-data optimum.
+  const Subset sub = fit_subset(time_s, x, grid, options);
+  const std::size_t stride = sub.stride;
+  Grid grid_fit = grid;
+  if (stride > 1) grid_fit = Grid{sub.t, grid.dt * static_cast<double>(stride)};
+  const std::span<const double> x_fit = stride > 1 ? std::span<const double>(sub.x) : x;
+  solve_linear(grid_fit, x_fit, layout, p);
+  r.residuals = n;
+  r.parameters = np;
+  double rss = 0.0;
+  if (!options.gauss_newton_only) rss = ceres_fit(grid_fit, x_fit, layout, stride, options, p, r);
+  // The normal equations on all samples at p: the polish's start, and the standard errors.
+  NormalEquations ne = accumulate(grid, x, layout, p);
+  if (options.gauss_newton_only) {
+    const GaussNewton gn = gauss_newton(grid, x, layout, p, ne);
+    rss = ne.rss;
+    r.converged = gn.settled;
+    r.iterations = gn.steps;
+    r.termination = "Gauss-Newton from the start on all " + std::to_string(n) + " samples: " +
+                    (gn.settled ? "the remaining step is below 1 % of a standard error."
+                                : "not settled in " + std::to_string(gn.steps) + " steps.");
+  } else if (stride > 1) {
+    gauss_newton(grid, x, layout, p, ne);
+    rss = ne.rss;
+    r.termination += " Then Gauss-Newton on all " + std::to_string(n) +
+                     " samples (Ceres fitted every " + std::to_string(stride) + "th).";
+  }
+  const std::vector<double> cov = compressed_covariance(ne, p, r);
+  double mean = 0.0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(n);
+  double sst = 0.0;
+  for (double v : x) sst += (v - mean) * (v - mean);
+  const double dof = static_cast<double>(n - np);
+  const detail::QualityNumbers q = detail::quality_numbers(rss, sst, dof, 0.0);
+  r.r_squared = q.r_squared;
+  r.nrmse = q.nrmse;
+  r.residual_rms = q.residual_rms;
+  // The variance scale: (J^T J)^-1 times the residual variance RSS / (N - p).
+  fitted_parameters(p, cov, rss / dof, layout, r);
   return r;
 }
 

@@ -284,26 +284,40 @@ std::vector<double> coherence_noise_std(std::span<const Complex> response,
   return out;
 }
 
-Expected<FrfFitResult> fit_frf(std::span<const double> frequency_hz,
-                               std::span<const Complex> response, std::span<const double> noise_std,
-                               const FrfFitOptions& options) {
-  const std::size_t n = frequency_hz.size();
-  if (response.size() != n || (!noise_std.empty() && noise_std.size() != n))
-    return make_error(ErrorCode::kInvalidArgument,
-                      "fit_frf: frequency, response and noise_std differ in length");
-  if (!(options.initial_natural_frequency_hz > 0.0) || !(options.initial_damping_ratio > 0.0) ||
-      !std::isfinite(options.initial_natural_frequency_hz) ||
-      !std::isfinite(options.initial_damping_ratio))
-    return make_error(ErrorCode::kInvalidArgument,
-                      "fit_frf: the start values of f_n and zeta must be positive");
+namespace {
 
-  Data d;
+// The start search's grids over (f_n, ln zeta): 25 x 21 points over +-3 half-power bandwidths
+// of the start (at least +-3 lines) and zeta / 30 .. 10 zeta, then two rounds of 13 x 13 over
+// +-3 steps of the last grid around its best point: a half-power start whose width a noise
+// spike or leakage made several times too narrow or too wide still lands in the right basin.
+constexpr int kCoarseLines = 25, kCoarseZetas = 21, kFineSteps = 13, kSearchRounds = 3;
+constexpr double kSearchBandwidths = 3.0, kSearchLines = 3.0;
+constexpr double kSearchZetaBelow = 30.0, kSearchZetaAbove = 10.0;
+// The data's frequencies bound f_n to [f_min / 2, 2 f_max]; starts are kept just inside.
+constexpr double kInsideBound = 1.0001;
+
+// The fit's size: lines used, parameters, residuals (2 a line for complex data).
+struct FitSize {
+  std::size_t lines = 0, params = 0, residuals = 0;
+};
+
+// The model's terms: the shape, the numerator power, which gain and residual terms are fitted.
+void set_model(const FrfFitOptions& options, Data& d) {
   d.model = options.model;
   d.p = numerator_power(options.model);
   d.magnitude = options.magnitude_only;
   d.real_gain = options.real_gain && !d.magnitude;
   d.upper = options.upper_residual && !d.magnitude;
   d.lower = options.lower_residual && !d.magnitude;
+}
+
+// The lines the fit uses (f > 0, a finite positive noise std when weighted), scaled to
+// max |y| = 1 with weights of median 1; refused for non-finite values and too few lines.
+Expected<FitSize> fit_data(std::span<const double> frequency_hz, std::span<const Complex> response,
+                           std::span<const double> noise_std, const FrfFitOptions& options,
+                           Data& d) {
+  const std::size_t n = frequency_hz.size();
+  set_model(options, d);
   const double f_ref = options.initial_natural_frequency_hz;
   double largest = 0.0;
   for (std::size_t j = 0; j < n; ++j) {
@@ -330,153 +344,158 @@ Expected<FrfFitResult> fit_frf(std::span<const double> frequency_hz,
     d.xl.push_back(std::pow(x, d.p - 2));
     largest = std::max(largest, std::abs(y));
   }
-  const std::size_t lines = d.f.size();
+  FitSize size;
+  size.lines = d.f.size();
   const int linear = linear_terms(d);
-  const std::size_t params =
-      2 + static_cast<std::size_t>(d.magnitude ? 1 : 2 * linear - (d.real_gain ? 1 : 0));
-  const std::size_t residual_count = lines * (d.magnitude ? 1 : 2);
-  if (residual_count < params + 1)
-    return make_error(ErrorCode::kInvalidArgument, "fit_frf: " + std::to_string(lines) +
+  size.params = 2 + static_cast<std::size_t>(d.magnitude ? 1 : 2 * linear - (d.real_gain ? 1 : 0));
+  size.residuals = size.lines * (d.magnitude ? 1 : 2);
+  if (size.residuals < size.params + 1)
+    return make_error(ErrorCode::kInvalidArgument, "fit_frf: " + std::to_string(size.lines) +
                                                        " lines are too few for " +
-                                                       std::to_string(params) + " parameters");
+                                                       std::to_string(size.params) + " parameters");
   if (!(largest > 0.0))
     return make_error(ErrorCode::kInvalidArgument, "fit_frf: the FRF is zero on every line");
   d.scale = largest;
   for (Complex& y : d.y) y /= largest;
   const double wmed = detail::median(d.weight);
   for (double& w : d.weight) w /= wmed;
+  return size;
+}
 
+// The start search: grids of the variable-projection cost (the linear solve's RSS) over
+// (f_n, ln zeta) around the start, keeping the best point.
+void search_start(const Data& d, double& fn0, double& z0) {
+  const std::size_t lines = d.f.size();
   const double f_min = d.f.front(), f_max = d.f.back();
-  double fn0 =
-      std::clamp(options.initial_natural_frequency_hz, 0.5 * f_min * 1.0001, 2.0 * f_max / 1.0001);
-  double z0 = std::clamp(options.initial_damping_ratio, kMinDamping * 1.0001, kMaxDamping / 1.0001);
-
-  if (options.initial_search) {
-    // Median line spacing near the start sets the smallest meaningful step in f_n.
-    std::vector<double> spacing;
-    for (std::size_t j = 1; j < lines; ++j) spacing.push_back(d.f[j] - d.f[j - 1]);
-    const double df = detail::median(spacing);
-    double half_f = std::max(3.0 * 2.0 * z0 * fn0, 3.0 * df);
-    double lz_lo = std::log(z0 / 30.0), lz_hi = std::log(z0 * 10.0);
-    double best_rss = solve_linear(d, fn0, z0).rss;
-    for (int round = 0; round < 3; ++round) {
-      // A coarse grid over the whole range, then two finer ones around the best point.
-      const int kNf = round == 0 ? 25 : 13, kNz = round == 0 ? 21 : 13;
-      const double cf = fn0;
-      const double step_f = 2.0 * half_f / (kNf - 1), step_z = (lz_hi - lz_lo) / (kNz - 1);
-      for (int a = 0; a < kNf; ++a) {
-        const double fn = cf - half_f + step_f * a;
-        if (!(fn > 0.5 * f_min) || !(fn < 2.0 * f_max)) continue;
-        for (int b = 0; b < kNz; ++b) {
-          const double z = std::exp(lz_lo + step_z * b);
-          if (z < kMinDamping || z > kMaxDamping) continue;
-          const double rss = solve_linear(d, fn, z).rss;
-          if (rss < best_rss) {
-            best_rss = rss;
-            fn0 = fn;
-            z0 = z;
-          }
+  // Median line spacing near the start sets the smallest meaningful step in f_n.
+  std::vector<double> spacing;
+  for (std::size_t j = 1; j < lines; ++j) spacing.push_back(d.f[j] - d.f[j - 1]);
+  const double df = detail::median(spacing);
+  double half_f = std::max(kSearchBandwidths * 2.0 * z0 * fn0, kSearchLines * df);
+  double lz_lo = std::log(z0 / kSearchZetaBelow), lz_hi = std::log(z0 * kSearchZetaAbove);
+  double best_rss = solve_linear(d, fn0, z0).rss;
+  for (int round = 0; round < kSearchRounds; ++round) {
+    // A coarse grid over the whole range, then two finer ones around the best point.
+    const int kNf = round == 0 ? kCoarseLines : kFineSteps, kNz = round == 0 ? kCoarseZetas : kFineSteps;
+    const double cf = fn0;
+    const double step_f = 2.0 * half_f / (kNf - 1), step_z = (lz_hi - lz_lo) / (kNz - 1);
+    for (int a = 0; a < kNf; ++a) {
+      const double fn = cf - half_f + step_f * a;
+      if (!(fn > 0.5 * f_min) || !(fn < 2.0 * f_max)) continue;
+      for (int b = 0; b < kNz; ++b) {
+        const double z = std::exp(lz_lo + step_z * b);
+        if (z < kMinDamping || z > kMaxDamping) continue;
+        const double rss = solve_linear(d, fn, z).rss;
+        if (rss < best_rss) {
+          best_rss = rss;
+          fn0 = fn;
+          z0 = z;
         }
       }
-      half_f = 3.0 * step_f;
-      lz_lo = std::log(z0) - 3.0 * step_z;
-      lz_hi = std::log(z0) + 3.0 * step_z;
     }
+    half_f = 3.0 * step_f;
+    lz_lo = std::log(z0) - 3.0 * step_z;
+    lz_hi = std::log(z0) + 3.0 * step_z;
   }
+}
 
-  // Parameter blocks: [ln f_n, ln zeta], gain, U, L (each started linearly).
+// The parameter blocks: [ln f_n, ln zeta], gain, U, L (each started linearly).
+struct Blocks {
+  std::vector<double> theta, gain, upper, lower;
+};
+
+Blocks initial_blocks(const Data& d, double fn0, double z0) {
   const Linear start = solve_linear(d, fn0, z0);
-  std::vector<double> theta = {std::log(fn0), std::log(z0)};
-  std::vector<double> gain(d.magnitude || d.real_gain ? 1 : 2, 0.0);
-  std::vector<double> upper(2, 0.0), lower(2, 0.0);
+  Blocks b;
+  b.theta = {std::log(fn0), std::log(z0)};
+  b.gain.assign(d.magnitude || d.real_gain ? 1 : 2, 0.0);
+  b.upper.assign(2, 0.0);
+  b.lower.assign(2, 0.0);
   if (start.count > 0) {
-    gain[0] = start.coef[0].real();
-    if (gain.size() == 2) gain[1] = start.coef[0].imag();
+    b.gain[0] = start.coef[0].real();
+    if (b.gain.size() == 2) b.gain[1] = start.coef[0].imag();
     std::size_t c = 1;
     if (d.upper && c < static_cast<std::size_t>(start.count)) {
-      upper = {start.coef[c].real(), start.coef[c].imag()};
+      b.upper = {start.coef[c].real(), start.coef[c].imag()};
       ++c;
     }
     if (d.lower && c < static_cast<std::size_t>(start.count))
-      lower = {start.coef[c].real(), start.coef[c].imag()};
+      b.lower = {start.coef[c].real(), start.coef[c].imag()};
   } else {
-    gain[0] = 1.0;
+    b.gain[0] = 1.0;
   }
+  return b;
+}
 
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  std::vector<double*> blocks = {theta.data(), gain.data()};
-  if (d.upper) blocks.push_back(upper.data());
-  if (d.lower) blocks.push_back(lower.data());
-  problem.AddResidualBlock(new FrfCost(d), nullptr, blocks);
-  problem.SetParameterLowerBound(theta.data(), 0, std::log(0.5 * f_min));
-  problem.SetParameterUpperBound(theta.data(), 0, std::log(2.0 * f_max));
-  problem.SetParameterLowerBound(theta.data(), 1, std::log(kMinDamping));
-  problem.SetParameterUpperBound(theta.data(), 1, std::log(kMaxDamping));
-
-  detail::SolverSettings settings;  // the defaults: DENSE_QR, tolerances 1e-15 / 1e-14 / 1e-20
-  settings.max_iterations = std::max(1, options.max_iterations);
-  const ceres::Solver::Summary summary = detail::solve(problem, settings);
-
+// The fitted values of the blocks, and the solver's account.
+FrfFitResult fit_result(const Data& d, const Blocks& b, const FrfFitOptions& options,
+                        const FitSize& size, const ceres::Solver::Summary& summary) {
   FrfFitResult r;
   r.model = d.model;
   r.magnitude_only = d.magnitude;
   r.conjugate = options.conjugate;
-  r.reference_frequency_hz = f_ref;
-  r.natural_frequency_hz = std::exp(theta[0]);
-  r.damping_ratio = std::exp(theta[1]);
+  r.reference_frequency_hz = options.initial_natural_frequency_hz;
+  r.natural_frequency_hz = std::exp(b.theta[0]);
+  r.damping_ratio = std::exp(b.theta[1]);
   r.real_gain = d.real_gain;
-  r.gain = d.magnitude   ? Complex(std::abs(gain[0]) * d.scale, 0.0)
-           : d.real_gain ? Complex(gain[0] * d.scale, 0.0)
-                         : Complex(gain[0], gain[1]) * d.scale;
-  if (d.upper) r.upper_residual = Complex(upper[0], upper[1]) * d.scale;
-  if (d.lower) r.lower_residual = Complex(lower[0], lower[1]) * d.scale;
+  r.gain = d.magnitude   ? Complex(std::abs(b.gain[0]) * d.scale, 0.0)
+           : d.real_gain ? Complex(b.gain[0] * d.scale, 0.0)
+                         : Complex(b.gain[0], b.gain[1]) * d.scale;
+  if (d.upper) r.upper_residual = Complex(b.upper[0], b.upper[1]) * d.scale;
+  if (d.lower) r.lower_residual = Complex(b.lower[0], b.lower[1]) * d.scale;
   r.converged = summary.termination_type == ceres::CONVERGENCE;
   r.termination = summary.message;
   r.iterations = detail::iterations(summary);
-  r.residuals = residual_count;
-  r.parameters = params;
+  r.residuals = size.residuals;
+  r.parameters = size.params;
   r.weighted_cost = summary.final_cost;
+  return r;
+}
 
-  // Standard errors: Ceres covariance (J^T J)^-1 times the residual variance 2 cost / (m - p).
-  const double s2 = 2.0 * summary.final_cost / static_cast<double>(residual_count - params);
-  {
-    ceres::Covariance covariance(detail::covariance_options(-1));  // pseudo-inverse
-    std::vector<std::pair<const double*, const double*>> pairs = {{theta.data(), theta.data()},
-                                                                  {gain.data(), gain.data()}};
-    if (detail::compute_covariance(covariance, pairs, problem, summary)) {
-      double ct[4], cg[4] = {0, 0, 0, 0};
-      covariance.GetCovarianceBlock(theta.data(), theta.data(), ct);
-      covariance.GetCovarianceBlock(gain.data(), gain.data(), cg);
-      if (std::isfinite(ct[0]) && std::isfinite(ct[3]) && ct[0] >= 0.0 && ct[3] >= 0.0) {
-        r.covariance_ok = true;
-        r.natural_frequency_hz_std = r.natural_frequency_hz * std::sqrt(ct[0] * s2);
-        r.damping_ratio_std = r.damping_ratio * std::sqrt(ct[3] * s2);
-        r.correlation_fn_zeta =
-            ct[0] > 0.0 && ct[3] > 0.0 ? ct[1] / std::sqrt(ct[0] * ct[3]) : kNan;
-        if (gain.size() == 1) {
-          r.gain_abs_std = std::sqrt(std::max(0.0, cg[0] * s2)) * d.scale;
-          if (d.real_gain) r.gain_phase_std_rad = 0.0;
-        } else {
-          const double ga = std::hypot(gain[0], gain[1]);
-          if (ga > 0.0) {
-            const double v = (gain[0] * gain[0] * cg[0] + 2.0 * gain[0] * gain[1] * cg[1] +
-                              gain[1] * gain[1] * cg[3]) /
-                             (ga * ga);
-            r.gain_abs_std = std::sqrt(std::max(0.0, v * s2)) * d.scale;
-            // arg G = atan2(g_im, g_re): gradient (-g_im, g_re) / |G|^2.
-            const double vp = (gain[1] * gain[1] * cg[0] - 2.0 * gain[0] * gain[1] * cg[1] +
-                               gain[0] * gain[0] * cg[3]) /
-                              (ga * ga * ga * ga);
-            r.gain_phase_std_rad = std::sqrt(std::max(0.0, vp * s2));
-          }
-        }
-      }
-    }
+// The standard errors of |G| and arg G from the gain block's covariance `cg` (scaled by s2).
+void gain_std(const Data& d, const Blocks& b, const double* cg, double s2, FrfFitResult& r) {
+  const std::vector<double>& gain = b.gain;
+  if (gain.size() == 1) {
+    r.gain_abs_std = std::sqrt(std::max(0.0, cg[0] * s2)) * d.scale;
+    if (d.real_gain) r.gain_phase_std_rad = 0.0;
+    return;
   }
+  const double ga = std::hypot(gain[0], gain[1]);
+  if (!(ga > 0.0)) return;
+  const double v = (gain[0] * gain[0] * cg[0] + 2.0 * gain[0] * gain[1] * cg[1] +
+                    gain[1] * gain[1] * cg[3]) /
+                   (ga * ga);
+  r.gain_abs_std = std::sqrt(std::max(0.0, v * s2)) * d.scale;
+  // arg G = atan2(g_im, g_re): gradient (-g_im, g_re) / |G|^2.
+  const double vp = (gain[1] * gain[1] * cg[0] - 2.0 * gain[0] * gain[1] * cg[1] +
+                     gain[0] * gain[0] * cg[3]) /
+                    (ga * ga * ga * ga);
+  r.gain_phase_std_rad = std::sqrt(std::max(0.0, vp * s2));
+}
 
-  // Unweighted quality in the data's units.
+// Standard errors: Ceres covariance (J^T J)^-1 times the residual variance 2 cost / (m - p).
+void standard_errors(const Data& d, Blocks& b, const FitSize& size, ceres::Problem& problem,
+                     const ceres::Solver::Summary& summary, FrfFitResult& r) {
+  const double s2 = 2.0 * summary.final_cost / static_cast<double>(size.residuals - size.params);
+  ceres::Covariance covariance(detail::covariance_options(-1));  // pseudo-inverse
+  std::vector<std::pair<const double*, const double*>> pairs = {{b.theta.data(), b.theta.data()},
+                                                                {b.gain.data(), b.gain.data()}};
+  if (!detail::compute_covariance(covariance, pairs, problem, summary)) return;
+  double ct[4], cg[4] = {0, 0, 0, 0};
+  covariance.GetCovarianceBlock(b.theta.data(), b.theta.data(), ct);
+  covariance.GetCovarianceBlock(b.gain.data(), b.gain.data(), cg);
+  if (!(std::isfinite(ct[0]) && std::isfinite(ct[3]) && ct[0] >= 0.0 && ct[3] >= 0.0)) return;
+  r.covariance_ok = true;
+  r.natural_frequency_hz_std = r.natural_frequency_hz * std::sqrt(ct[0] * s2);
+  r.damping_ratio_std = r.damping_ratio * std::sqrt(ct[3] * s2);
+  r.correlation_fn_zeta = ct[0] > 0.0 && ct[3] > 0.0 ? ct[1] / std::sqrt(ct[0] * ct[3]) : kNan;
+  gain_std(d, b, cg, s2, r);
+}
+
+// Unweighted quality in the data's units.
+void unweighted_quality(const Data& d, const FitSize& size, const FrfFitOptions& options,
+                        FrfFitResult& r) {
+  const std::size_t lines = size.lines;
   std::vector<double> used_f(d.f);
   const std::vector<Complex> model = evaluate_frf_fit(r, used_f);
   Complex mean = 0.0;
@@ -491,10 +510,55 @@ Expected<FrfFitResult> fit_frf(std::span<const double> frequency_hz,
     ss_tot += std::norm(y - mean * d.scale);
   }
   const detail::QualityNumbers q =
-      detail::quality_numbers(ss_res, ss_tot, static_cast<double>(residual_count - params), kNan);
+      detail::quality_numbers(ss_res, ss_tot, static_cast<double>(size.residuals - size.params), kNan);
   r.r_squared = q.r_squared;
   r.nrmse = q.nrmse;
   r.residual_rms = q.residual_rms;
+}
+
+}  // namespace
+
+Expected<FrfFitResult> fit_frf(std::span<const double> frequency_hz,
+                               std::span<const Complex> response, std::span<const double> noise_std,
+                               const FrfFitOptions& options) {
+  const std::size_t n = frequency_hz.size();
+  if (response.size() != n || (!noise_std.empty() && noise_std.size() != n))
+    return make_error(ErrorCode::kInvalidArgument,
+                      "fit_frf: frequency, response and noise_std differ in length");
+  if (!(options.initial_natural_frequency_hz > 0.0) || !(options.initial_damping_ratio > 0.0) ||
+      !std::isfinite(options.initial_natural_frequency_hz) ||
+      !std::isfinite(options.initial_damping_ratio))
+    return make_error(ErrorCode::kInvalidArgument,
+                      "fit_frf: the start values of f_n and zeta must be positive");
+  Data d;
+  const Expected<FitSize> size = fit_data(frequency_hz, response, noise_std, options, d);
+  if (!size) return std::unexpected(size.error());
+  const double f_min = d.f.front(), f_max = d.f.back();
+  double fn0 = std::clamp(options.initial_natural_frequency_hz, 0.5 * f_min * kInsideBound,
+                          2.0 * f_max / kInsideBound);
+  double z0 = std::clamp(options.initial_damping_ratio, kMinDamping * kInsideBound,
+                         kMaxDamping / kInsideBound);
+  if (options.initial_search) search_start(d, fn0, z0);
+  Blocks b = initial_blocks(d, fn0, z0);
+
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  std::vector<double*> blocks = {b.theta.data(), b.gain.data()};
+  if (d.upper) blocks.push_back(b.upper.data());
+  if (d.lower) blocks.push_back(b.lower.data());
+  problem.AddResidualBlock(new FrfCost(d), nullptr, blocks);
+  problem.SetParameterLowerBound(b.theta.data(), 0, std::log(0.5 * f_min));
+  problem.SetParameterUpperBound(b.theta.data(), 0, std::log(2.0 * f_max));
+  problem.SetParameterLowerBound(b.theta.data(), 1, std::log(kMinDamping));
+  problem.SetParameterUpperBound(b.theta.data(), 1, std::log(kMaxDamping));
+  detail::SolverSettings settings;  // the defaults: DENSE_QR, tolerances 1e-15 / 1e-14 / 1e-20
+  settings.max_iterations = std::max(1, options.max_iterations);
+  const ceres::Solver::Summary summary = detail::solve(problem, settings);
+
+  FrfFitResult r = fit_result(d, b, options, *size, summary);
+  standard_errors(d, b, *size, problem, summary, r);
+  unweighted_quality(d, *size, options, r);
   return r;
 }
 

@@ -133,14 +133,24 @@ Expected<std::size_t> common_length(std::span<const double> input, std::span<con
   return input.size();
 }
 
-}  // namespace
+// Tuning constants of the FRF estimate.
+constexpr std::size_t kMinFrfSamples = 16;        // the shortest record / Welch segment
+constexpr double kMaxOverlap = 0.95;              // Welch overlap beyond this repeats the data
+constexpr std::size_t kBandSmoothingDivisor = 400;  // the excited band's input power: ~0.5 %
+                                                    // of the lines (1 / 400 each side)
+constexpr std::size_t kMinExcitedLines = 4;       // fewer excited lines: not a sweep
+// The noise floors are read outside 0.8 .. 1.25 x the excited band's edges (a guard of the same
+// ratio, 1 / 0.8, either side, for the input's roll-off there), from at least 8 lines.
+constexpr double kFloorGuardLow = 0.8, kFloorGuardHigh = 1.25;
+constexpr std::size_t kMinFloorLines = 8;
 
-Expected<FrfEstimate> estimate_frf(std::span<const double> input, std::span<const double> output,
-                                   double sample_rate_hz, const FrfEstimateOptions& options) {
+// The checks of estimate_frf's inputs and options; the record length.
+Expected<std::size_t> checked_length(std::span<const double> input, std::span<const double> output,
+                                     double sample_rate_hz, const FrfEstimateOptions& options) {
   const auto length = common_length(input, output);
   if (!length) return std::unexpected(length.error());
   const std::size_t n = *length;
-  if (n < 16) {
+  if (n < kMinFrfSamples) {
     return make_error(ErrorCode::kInvalidArgument,
                       "too few samples for an FRF estimate (" + std::to_string(n) + ", need 16)");
   }
@@ -160,12 +170,12 @@ Expected<FrfEstimate> estimate_frf(std::span<const double> input, std::span<cons
   }
   const bool whole = options.segment_length == 0;
   const std::size_t seg = whole ? n : options.segment_length;
-  if (!whole && (seg < 16 || seg > n)) {
+  if (!whole && (seg < kMinFrfSamples || seg > n)) {
     return make_error(ErrorCode::kInvalidArgument,
                       "the Welch segment length must be between 16 and the record length (" +
                           std::to_string(n) + ")");
   }
-  if (!(options.overlap >= 0.0 && options.overlap <= 0.95)) {
+  if (!(options.overlap >= 0.0 && options.overlap <= kMaxOverlap)) {
     return make_error(ErrorCode::kInvalidArgument, "the segment overlap must be in [0, 0.95]");
   }
   if (options.smoothing_lines % 2 == 0 || options.coherence_lines % 2 == 0 ||
@@ -176,18 +186,24 @@ Expected<FrfEstimate> estimate_frf(std::span<const double> input, std::span<cons
   if (!(options.excited_band_db > 0.0)) {
     return make_error(ErrorCode::kInvalidArgument, "excited_band_db must be positive");
   }
+  return n;
+}
 
-  FrfEstimate est;
-  est.window =
-      options.window.value_or(whole ? SpectralWindow::kRectangular : SpectralWindow::kHann);
-  est.segment_length = seg;
-  est.overlap = whole ? 0.0 : options.overlap;
-  est.frequency_resolution_hz = sample_rate_hz / static_cast<double>(seg);
+// The auto and cross spectra summed over the segments (one: the whole record), and the last
+// segment's transforms (the whole record's, for the local coherence).
+struct RawSpectra {
+  std::vector<double> sxx, syy;
+  std::vector<cplx> sxy;
+  std::vector<cplx> xk, yk;
+  std::size_t segments = 0;
+};
 
+Expected<RawSpectra> raw_spectra(std::span<const double> input, std::span<const double> output,
+                                 const FrfEstimate& est, bool whole, double overlap) {
+  const std::size_t n = input.size(), seg = est.segment_length, lines = seg / 2 + 1;
   // Means removed (the DC line is not used, but it leaks into the first lines otherwise).
   const double mx = std::accumulate(input.begin(), input.end(), 0.0) / static_cast<double>(n);
   const double my = std::accumulate(output.begin(), output.end(), 0.0) / static_cast<double>(n);
-
   std::vector<double> window(seg, 1.0);
   if (est.window == SpectralWindow::kHann) {
     for (std::size_t i = 0; i < seg; ++i) {
@@ -196,61 +212,51 @@ Expected<FrfEstimate> estimate_frf(std::span<const double> input, std::span<cons
       window[i] = s * s;
     }
   }
-
-  const std::size_t lines = seg / 2 + 1;
-  std::vector<double> sxx(lines, 0.0), syy(lines, 0.0);
-  std::vector<cplx> sxy(lines, 0.0);
-  std::vector<cplx> xk, yk;
-  {
-    std::optional<detail::RealFft> fft;
-    try {
-      fft.emplace(seg);
-    } catch (const std::bad_alloc&) {
-      return make_error(ErrorCode::kInternal,
-                        "not enough memory for a transform of " + std::to_string(seg) + " points");
-    }
-    double* in = fft->real();
-    const auto transform = [&](std::vector<cplx>& out) {
-      fft->forward();
-      out.assign(fft->spectrum(), fft->spectrum() + lines);
-    };
-    const std::size_t step =
-        whole ? n
-              : std::max<std::size_t>(
-                    1, seg - static_cast<std::size_t>(std::llround(options.overlap * seg)));
-    std::size_t blocks = 0;
-    for (std::size_t start = 0; start + seg <= n; start += step) {
-      for (std::size_t i = 0; i < seg; ++i) in[i] = (input[start + i] - mx) * window[i];
-      transform(xk);
-      for (std::size_t i = 0; i < seg; ++i) in[i] = (output[start + i] - my) * window[i];
-      transform(yk);
-      for (std::size_t k = 0; k < lines; ++k) {
-        sxx[k] += std::norm(xk[k]);
-        syy[k] += std::norm(yk[k]);
-        sxy[k] += std::conj(xk[k]) * yk[k];
-      }
-      ++blocks;
-      if (whole) break;
-    }
-    est.segments = blocks;
+  RawSpectra r;
+  r.sxx.assign(lines, 0.0);
+  r.syy.assign(lines, 0.0);
+  r.sxy.assign(lines, 0.0);
+  std::optional<detail::RealFft> fft;
+  try {
+    fft.emplace(seg);
+  } catch (const std::bad_alloc&) {
+    return make_error(ErrorCode::kInternal,
+                      "not enough memory for a transform of " + std::to_string(seg) + " points");
   }
+  double* in = fft->real();
+  const auto transform = [&](std::vector<cplx>& out) {
+    fft->forward();
+    out.assign(fft->spectrum(), fft->spectrum() + lines);
+  };
+  const std::size_t step =
+      whole ? n
+            : std::max<std::size_t>(1, seg - static_cast<std::size_t>(std::llround(overlap * seg)));
+  for (std::size_t start = 0; start + seg <= n; start += step) {
+    for (std::size_t i = 0; i < seg; ++i) in[i] = (input[start + i] - mx) * window[i];
+    transform(r.xk);
+    for (std::size_t i = 0; i < seg; ++i) in[i] = (output[start + i] - my) * window[i];
+    transform(r.yk);
+    for (std::size_t k = 0; k < lines; ++k) {
+      r.sxx[k] += std::norm(r.xk[k]);
+      r.syy[k] += std::norm(r.yk[k]);
+      r.sxy[k] += std::conj(r.xk[k]) * r.yk[k];
+    }
+    ++r.segments;
+    if (whole) break;
+  }
+  return r;
+}
 
-  // Spectra for H and for coherence: segment averages, or (one block) line averages.
-  const bool one_block = est.segments == 1;
-  const std::size_t m_h = one_block ? (options.smoothing_lines - 1) / 2 : 0;
-  const std::size_t m_c = one_block ? (options.coherence_lines - 1) / 2 : 0;
-  const auto sxx_h = smooth(sxx, m_h), syy_h = smooth(syy, m_h);
-  const auto sxy_h = smooth(sxy, m_h);
-  const auto sxx_c = smooth(sxx, m_c), syy_c = smooth(syy, m_c);
-
-  // Excited band: the input power (smoothed over ~0.5 % of the lines) within excited_band_db of its
-  // maximum; DC excluded.
-  const auto sxx_band = smooth(sxx, std::max<std::size_t>(1, lines / 400));
+// The excited band's lines [lo, hi]: the input power (smoothed over ~0.5 % of the lines) within
+// excited_band_db of its maximum; DC excluded.
+std::pair<std::size_t, std::size_t> excited_lines(const std::vector<double>& sxx_band,
+                                                  double excited_band_db) {
+  const std::size_t lines = sxx_band.size();
   std::size_t kmax = 1;
   for (std::size_t k = 1; k < lines; ++k) {
     if (sxx_band[k] > sxx_band[kmax]) kmax = k;
   }
-  const double threshold = sxx_band[kmax] * std::pow(10.0, -options.excited_band_db / 10.0);
+  const double threshold = sxx_band[kmax] * std::pow(10.0, -excited_band_db / 10.0);
   std::size_t lo = kmax, hi = kmax;
   for (std::size_t k = 1; k < lines; ++k) {
     if (sxx_band[k] >= threshold) {
@@ -258,65 +264,13 @@ Expected<FrfEstimate> estimate_frf(std::span<const double> input, std::span<cons
       hi = std::max(hi, k);
     }
   }
-  if (hi - lo + 1 < 4) {
-    return make_error(ErrorCode::kNotIdentifiable,
-                      "the input excites fewer than 4 spectral lines: not a sweep");
-  }
+  return {lo, hi};
+}
 
-  auto h1_at = [&](std::size_t k) { return sxx_h[k] > 0.0 ? sxy_h[k] / sxx_h[k] : cplx(0.0); };
-  auto h2_at = [&](std::size_t k) {
-    return std::abs(sxy_h[k]) > 0.0 ? syy_h[k] / std::conj(sxy_h[k]) : cplx(0.0);
-  };
-
-  // Noise floors outside the excited band (with a guard) and the bias each estimator has at the
-  // line of the largest |H1|: H1 -> H / (1 + N_x/S_xx), H2 -> H (1 + N_y/S_yy).
-  std::vector<double> floor_x, floor_y;
-  for (std::size_t k = 1; k < lines; ++k) {
-    if (static_cast<double>(k) < 0.8 * static_cast<double>(lo) ||
-        static_cast<double>(k) > 1.25 * static_cast<double>(hi)) {
-      floor_x.push_back(sxx[k]);
-      floor_y.push_back(syy[k]);
-    }
-  }
-  std::size_t kpeak = lo;
-  for (std::size_t k = lo; k <= hi; ++k) {
-    if (std::abs(h1_at(k)) > std::abs(h1_at(kpeak))) kpeak = k;
-  }
-  if (floor_x.size() >= 8) {
-    est.input_noise_ratio = detail::median(floor_x) / sxx_c[kpeak];
-    est.output_noise_ratio = detail::median(floor_y) / syy_c[kpeak];
-  }
-  const bool identical = one_block && m_h == 0;  // H1 = H2 = Y / X
-  switch (options.estimator) {
-    case FrfEstimator::kH1:
-      est.estimator = FrfEstimator::kH1;
-      break;
-    case FrfEstimator::kH2:
-      est.estimator = FrfEstimator::kH2;
-      break;
-    case FrfEstimator::kAuto:
-      est.estimator = !identical && std::isfinite(est.input_noise_ratio) &&
-                              est.output_noise_ratio < est.input_noise_ratio
-                          ? FrfEstimator::kH2
-                          : FrfEstimator::kH1;
-      break;
-  }
-
-  est.excited_band = {static_cast<double>(lo) * est.frequency_resolution_hz,
-                      static_cast<double>(hi) * est.frequency_resolution_hz};
-  FrfRecord& frf = est.frf;
-  frf.has_phase = true;
-  for (std::size_t k = lo; k <= hi; ++k) {
-    frf.frequency_hz.push_back(static_cast<double>(k) * est.frequency_resolution_hz);
-    frf.response.push_back(est.estimator == FrfEstimator::kH2 ? h2_at(k) : h1_at(k));
-    est.input_power.push_back(sxx_band[k]);
-    if (!one_block) {
-      const double den = sxx[k] * syy[k];
-      frf.coherence.push_back(den > 0.0 ? std::clamp(std::norm(sxy[k]) / den, 0.0, 1.0) : 0.0);
-    }
-  }
-  if (one_block) frf.coherence = local_coherence(xk, yk, lo, hi, m_c);
-
+// The estimator's description, for reports.
+std::string frf_description(const FrfEstimate& est, const FrfEstimateOptions& options,
+                            bool identical, bool one_block) {
+  const std::size_t seg = est.segment_length;
   std::string d;
   if (identical) {
     d = "H1 = H2 = Y/X, one transform of the whole record";
@@ -338,7 +292,104 @@ Expected<FrfEstimate> estimate_frf(std::span<const double> input, std::span<cons
   d += "; excited band " + format_number(est.excited_band.low_hz) + "-" +
        format_number(est.excited_band.high_hz) + " Hz (input within " +
        format_number(options.excited_band_db, 3) + " dB of its maximum)";
-  est.description = std::move(d);
+  return d;
+}
+
+// H1 or H2 (kAuto: the less noise-biased), from the noise floors outside the excited band (with
+// a guard) and the bias each estimator has at the line of the largest |H1|:
+// H1 -> H / (1 + N_x/S_xx), H2 -> H (1 + N_y/S_yy).
+template <class H1>
+void choose_estimator(const RawSpectra& raw, const std::vector<double>& sxx_c,
+                      const std::vector<double>& syy_c, std::size_t lo, std::size_t hi,
+                      const H1& h1_at, bool identical, FrfEstimator asked, FrfEstimate& est) {
+  const std::size_t lines = raw.sxx.size();
+  std::vector<double> floor_x, floor_y;
+  for (std::size_t k = 1; k < lines; ++k) {
+    if (static_cast<double>(k) < kFloorGuardLow * static_cast<double>(lo) ||
+        static_cast<double>(k) > kFloorGuardHigh * static_cast<double>(hi)) {
+      floor_x.push_back(raw.sxx[k]);
+      floor_y.push_back(raw.syy[k]);
+    }
+  }
+  std::size_t kpeak = lo;
+  for (std::size_t k = lo; k <= hi; ++k) {
+    if (std::abs(h1_at(k)) > std::abs(h1_at(kpeak))) kpeak = k;
+  }
+  if (floor_x.size() >= kMinFloorLines) {
+    est.input_noise_ratio = detail::median(floor_x) / sxx_c[kpeak];
+    est.output_noise_ratio = detail::median(floor_y) / syy_c[kpeak];
+  }
+  switch (asked) {
+    case FrfEstimator::kH1:
+      est.estimator = FrfEstimator::kH1;
+      break;
+    case FrfEstimator::kH2:
+      est.estimator = FrfEstimator::kH2;
+      break;
+    case FrfEstimator::kAuto:
+      est.estimator = !identical && std::isfinite(est.input_noise_ratio) &&
+                              est.output_noise_ratio < est.input_noise_ratio
+                          ? FrfEstimator::kH2
+                          : FrfEstimator::kH1;
+      break;
+  }
+}
+
+}  // namespace
+
+Expected<FrfEstimate> estimate_frf(std::span<const double> input, std::span<const double> output,
+                                   double sample_rate_hz, const FrfEstimateOptions& options) {
+  const Expected<std::size_t> length = checked_length(input, output, sample_rate_hz, options);
+  if (!length) return std::unexpected(length.error());
+  const std::size_t n = *length;
+  const bool whole = options.segment_length == 0;
+  const std::size_t seg = whole ? n : options.segment_length;
+  FrfEstimate est;
+  est.window =
+      options.window.value_or(whole ? SpectralWindow::kRectangular : SpectralWindow::kHann);
+  est.segment_length = seg;
+  est.overlap = whole ? 0.0 : options.overlap;
+  est.frequency_resolution_hz = sample_rate_hz / static_cast<double>(seg);
+  Expected<RawSpectra> raw = raw_spectra(input.first(n), output.first(n), est, whole, options.overlap);
+  if (!raw) return std::unexpected(raw.error());
+  est.segments = raw->segments;
+  const std::size_t lines = seg / 2 + 1;
+
+  // Spectra for H and for coherence: segment averages, or (one block) line averages.
+  const bool one_block = est.segments == 1;
+  const std::size_t m_h = one_block ? (options.smoothing_lines - 1) / 2 : 0;
+  const std::size_t m_c = one_block ? (options.coherence_lines - 1) / 2 : 0;
+  const auto sxx_h = smooth(raw->sxx, m_h), syy_h = smooth(raw->syy, m_h);
+  const auto sxy_h = smooth(raw->sxy, m_h);
+  const auto sxx_c = smooth(raw->sxx, m_c), syy_c = smooth(raw->syy, m_c);
+  const auto sxx_band = smooth(raw->sxx, std::max<std::size_t>(1, lines / kBandSmoothingDivisor));
+  const auto [lo, hi] = excited_lines(sxx_band, options.excited_band_db);
+  if (hi - lo + 1 < kMinExcitedLines) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "the input excites fewer than 4 spectral lines: not a sweep");
+  }
+  auto h1_at = [&](std::size_t k) { return sxx_h[k] > 0.0 ? sxy_h[k] / sxx_h[k] : cplx(0.0); };
+  auto h2_at = [&](std::size_t k) {
+    return std::abs(sxy_h[k]) > 0.0 ? syy_h[k] / std::conj(sxy_h[k]) : cplx(0.0);
+  };
+  const bool identical = one_block && m_h == 0;  // H1 = H2 = Y / X
+  choose_estimator(*raw, sxx_c, syy_c, lo, hi, h1_at, identical, options.estimator, est);
+
+  est.excited_band = {static_cast<double>(lo) * est.frequency_resolution_hz,
+                      static_cast<double>(hi) * est.frequency_resolution_hz};
+  FrfRecord& frf = est.frf;
+  frf.has_phase = true;
+  for (std::size_t k = lo; k <= hi; ++k) {
+    frf.frequency_hz.push_back(static_cast<double>(k) * est.frequency_resolution_hz);
+    frf.response.push_back(est.estimator == FrfEstimator::kH2 ? h2_at(k) : h1_at(k));
+    est.input_power.push_back(sxx_band[k]);
+    if (!one_block) {
+      const double den = raw->sxx[k] * raw->syy[k];
+      frf.coherence.push_back(den > 0.0 ? std::clamp(std::norm(raw->sxy[k]) / den, 0.0, 1.0) : 0.0);
+    }
+  }
+  if (one_block) frf.coherence = local_coherence(raw->xk, raw->yk, lo, hi, m_c);
+  est.description = frf_description(est, options, identical, one_block);
   return est;
 }
 
@@ -610,11 +661,14 @@ Expected<std::vector<double>> sweep_model_response(std::span<const double> input
   return y;
 }
 
-Expected<SweepFitResult> fit_sweep(std::span<const double> input, std::span<const double> output,
-                                   double sample_rate_hz, const SweepFitOptions& options) {
+namespace {
+
+// The checks of fit_sweep's inputs and start.
+Expected<std::size_t> checked_fit_length(std::span<const double> input,
+                                         std::span<const double> output, double sample_rate_hz,
+                                         const SweepFitOptions& options) {
   const auto length = common_length(input, output);
   if (!length) return std::unexpected(length.error());
-  const std::size_t n = *length;
   if (!has_time_domain_model(options.model)) {
     return make_error(ErrorCode::kInvalidArgument,
                       "the " + std::string(to_string(options.model)) +
@@ -634,12 +688,119 @@ Expected<SweepFitResult> fit_sweep(std::span<const double> input, std::span<cons
   if (!all_finite(input) || !all_finite(output)) {
     return make_error(ErrorCode::kInvalidArgument, "the input or output holds a non-finite value");
   }
+  return *length;
+}
+
+// The fitted parameters: w_n, zeta and the gain always, the offset and the initial state if asked.
+std::vector<int> active_parameters(const SweepFitOptions& options) {
   std::vector<int> active{kW, kZeta, kGain};
   if (options.fit_offset) active.push_back(kOffset);
   if (options.fit_initial_state) {
     active.push_back(kQ0);
     active.push_back(kV0);
   }
+  return active;
+}
+
+// Start: w_n, zeta given; gain, offset and g * initial state by linear least squares (the model
+// is linear in them at fixed w_n, zeta).
+Expected<Params> linear_start(const Drive& drive, double h, std::span<const double> output,
+                              std::size_t np, const SweepFitOptions& options) {
+  const std::size_t n = output.size();
+  Params p{kTwoPi * options.initial_natural_frequency_hz,
+           options.initial_damping_ratio,
+           1.0,
+           0.0,
+           0.0,
+           0.0};
+  std::vector<double> forced;
+  if (!simulate(drive, h, options.model, p, forced, nullptr)) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "the model response at the start is not finite");
+  }
+  const auto om = output_map(options.model, p[kW], p[kZeta]);
+  const Discrete dsc = discretise(p[kW], p[kZeta], h, false);
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(np - 2));
+  Eigen::Matrix2d pk = Eigen::Matrix2d::Identity();
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto r = static_cast<Eigen::Index>(k);
+    Eigen::Index c = 0;
+    a(r, c++) = forced[k];
+    if (options.fit_offset) a(r, c++) = 1.0;
+    if (options.fit_initial_state) {
+      a(r, c++) = om->c0 * pk(0, 0) + om->c1 * pk(1, 0);
+      a(r, c++) = om->c0 * pk(0, 1) + om->c1 * pk(1, 1);
+      pk = dsc.phi * pk;
+    }
+  }
+  const Eigen::Map<const Eigen::VectorXd> yv(output.data(), static_cast<Eigen::Index>(n));
+  const Eigen::VectorXd beta = a.colPivHouseholderQr().solve(yv);
+  Eigen::Index c = 0;
+  p[kGain] = beta(c++);
+  if (!std::isfinite(p[kGain]) || p[kGain] == 0.0) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "the output does not follow the input at the starting f_n and zeta");
+  }
+  if (options.fit_offset) p[kOffset] = beta(c++);
+  if (options.fit_initial_state) {
+    p[kQ0] = beta(c++) / p[kGain];
+    p[kV0] = beta(c++) / p[kGain];
+  }
+  return p;
+}
+
+// Scales: the Jacobian column norms at the start.
+Expected<std::vector<double>> jacobian_scales(const Drive& drive, double h, std::size_t n,
+                                              const Params& p, const std::vector<int>& active,
+                                              FrfModel model) {
+  const std::size_t np = active.size();
+  std::vector<double> scale(np, 1.0);
+  std::vector<double> ys, jac(n * kAll);
+  if (!simulate(drive, h, model, p, ys, jac.data())) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "the model response at the start is not finite");
+  }
+  for (std::size_t i = 0; i < np; ++i) {
+    double ss = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double v = jac[k * kAll + static_cast<std::size_t>(active[i])];
+      ss += v * v;
+    }
+    const double norm = std::sqrt(ss);
+    if (norm > 0.0 && std::isfinite(norm)) scale[i] = 1.0 / norm;
+  }
+  return scale;
+}
+
+// Standard errors: s^2 (J^T J)^-1 with s^2 = RSS / (N - p) (ceres::Covariance gives (J^T J)^-1 of
+// the scaled parameters).
+void sweep_standard_errors(ceres::Problem& problem, const ceres::Solver::Summary& summary,
+                           std::vector<double>& x, const std::vector<double>& scale, double s2,
+                           bool fit_offset, SweepFitResult& r) {
+  const std::size_t np = x.size();
+  ceres::Covariance covariance(detail::covariance_options(0));  // refuses a singular J^T J
+  std::vector<std::pair<const double*, const double*>> blocks{{x.data(), x.data()}};
+  if (!detail::compute_covariance(covariance, blocks, problem, summary)) return;
+  std::vector<double> c(np * np);
+  if (!covariance.GetCovarianceBlock(x.data(), x.data(), c.data())) return;
+  auto var = [&](std::size_t i, std::size_t j) { return s2 * c[i * np + j] * scale[i] * scale[j]; };
+  r.covariance_ok = var(0, 0) >= 0.0 && var(1, 1) >= 0.0;
+  if (!r.covariance_ok) return;
+  r.natural_frequency_hz_std = std::sqrt(var(0, 0)) / kTwoPi;
+  r.damping_ratio_std = std::sqrt(var(1, 1));
+  r.gain_std = std::sqrt(std::max(0.0, var(2, 2)));
+  r.correlation_fn_zeta = var(0, 1) / std::sqrt(var(0, 0) * var(1, 1));
+  if (fit_offset) r.offset_std = std::sqrt(std::max(0.0, var(3, 3)));
+}
+
+}  // namespace
+
+Expected<SweepFitResult> fit_sweep(std::span<const double> input, std::span<const double> output,
+                                   double sample_rate_hz, const SweepFitOptions& options) {
+  const Expected<std::size_t> length = checked_fit_length(input, output, sample_rate_hz, options);
+  if (!length) return std::unexpected(length.error());
+  const std::size_t n = *length;
+  const std::vector<int> active = active_parameters(options);
   const std::size_t np = active.size();
   if (n < 4 * np) {
     return make_error(ErrorCode::kInvalidArgument,
@@ -648,70 +809,12 @@ Expected<SweepFitResult> fit_sweep(std::span<const double> input, std::span<cons
   const double h = 1.0 / sample_rate_hz;
   const std::vector<double> u_state = state_input(input, options.input);
   const Drive drive{u_state, input};
-
-  // Start: w_n, zeta given; gain, offset and g * initial state by linear least squares (the model
-  // is linear in them at fixed w_n, zeta).
-  Params p{kTwoPi * options.initial_natural_frequency_hz,
-           options.initial_damping_ratio,
-           1.0,
-           0.0,
-           0.0,
-           0.0};
-  {
-    std::vector<double> forced;
-    if (!simulate(drive, h, options.model, p, forced, nullptr)) {
-      return make_error(ErrorCode::kNotIdentifiable,
-                        "the model response at the start is not finite");
-    }
-    const auto om = output_map(options.model, p[kW], p[kZeta]);
-    const Discrete dsc = discretise(p[kW], p[kZeta], h, false);
-    Eigen::MatrixXd a(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(np - 2));
-    Eigen::Matrix2d pk = Eigen::Matrix2d::Identity();
-    for (std::size_t k = 0; k < n; ++k) {
-      const auto r = static_cast<Eigen::Index>(k);
-      Eigen::Index c = 0;
-      a(r, c++) = forced[k];
-      if (options.fit_offset) a(r, c++) = 1.0;
-      if (options.fit_initial_state) {
-        a(r, c++) = om->c0 * pk(0, 0) + om->c1 * pk(1, 0);
-        a(r, c++) = om->c0 * pk(0, 1) + om->c1 * pk(1, 1);
-        pk = dsc.phi * pk;
-      }
-    }
-    const Eigen::Map<const Eigen::VectorXd> yv(output.data(), static_cast<Eigen::Index>(n));
-    const Eigen::VectorXd beta = a.colPivHouseholderQr().solve(yv);
-    Eigen::Index c = 0;
-    p[kGain] = beta(c++);
-    if (!std::isfinite(p[kGain]) || p[kGain] == 0.0) {
-      return make_error(ErrorCode::kNotIdentifiable,
-                        "the output does not follow the input at the starting f_n and zeta");
-    }
-    if (options.fit_offset) p[kOffset] = beta(c++);
-    if (options.fit_initial_state) {
-      p[kQ0] = beta(c++) / p[kGain];
-      p[kV0] = beta(c++) / p[kGain];
-    }
-  }
-
-  // Scales: the Jacobian column norms at the start.
-  std::vector<double> scale(np, 1.0);
-  {
-    std::vector<double> ys, jac(n * kAll);
-    if (!simulate(drive, h, options.model, p, ys, jac.data())) {
-      return make_error(ErrorCode::kNotIdentifiable,
-                        "the model response at the start is not finite");
-    }
-    for (std::size_t i = 0; i < np; ++i) {
-      double ss = 0.0;
-      for (std::size_t k = 0; k < n; ++k) {
-        const double v = jac[k * kAll + static_cast<std::size_t>(active[i])];
-        ss += v * v;
-      }
-      const double norm = std::sqrt(ss);
-      if (norm > 0.0 && std::isfinite(norm)) scale[i] = 1.0 / norm;
-    }
-  }
-
+  const Expected<Params> start = linear_start(drive, h, output, np, options);
+  if (!start) return std::unexpected(start.error());
+  const Params& p = *start;
+  const Expected<std::vector<double>> scales = jacobian_scales(drive, h, n, p, active, options.model);
+  if (!scales) return std::unexpected(scales.error());
+  const std::vector<double>& scale = *scales;
   std::vector<double> x(np);
   for (std::size_t i = 0; i < np; ++i) x[i] = p[static_cast<std::size_t>(active[i])] / scale[i];
 
@@ -764,27 +867,7 @@ Expected<SweepFitResult> fit_sweep(std::span<const double> input, std::span<cons
   r.quality.nrmse = q.nrmse;
   r.quality.residual_rms = q.residual_rms;
 
-  // Standard errors: s^2 (J^T J)^-1 with s^2 = RSS / (N - p) (ceres::Covariance gives (J^T J)^-1 of
-  // the scaled parameters).
-  ceres::Covariance covariance(detail::covariance_options(0));  // refuses a singular J^T J
-  std::vector<std::pair<const double*, const double*>> blocks{{x.data(), x.data()}};
-  if (detail::compute_covariance(covariance, blocks, problem, summary)) {
-    std::vector<double> c(np * np);
-    if (covariance.GetCovarianceBlock(x.data(), x.data(), c.data())) {
-      const double s2 = ss_res / dof;
-      auto var = [&](std::size_t i, std::size_t j) {
-        return s2 * c[i * np + j] * scale[i] * scale[j];
-      };
-      r.covariance_ok = var(0, 0) >= 0.0 && var(1, 1) >= 0.0;
-      if (r.covariance_ok) {
-        r.natural_frequency_hz_std = std::sqrt(var(0, 0)) / kTwoPi;
-        r.damping_ratio_std = std::sqrt(var(1, 1));
-        r.gain_std = std::sqrt(std::max(0.0, var(2, 2)));
-        r.correlation_fn_zeta = var(0, 1) / std::sqrt(var(0, 0) * var(1, 1));
-        if (options.fit_offset) r.offset_std = std::sqrt(std::max(0.0, var(3, 3)));
-      }
-    }
-  }
+  sweep_standard_errors(problem, summary, x, scale, ss_res / dof, options.fit_offset, r);
   if (options.keep_fitted) r.model_output = std::move(ym);
   return r;
 }
