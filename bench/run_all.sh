@@ -93,6 +93,8 @@ section() {  # section NAME HEADING RERUN
   section speed "## Speed and memory" "$do_speed"
   echo
   section throughput "## Batch throughput (Python, Dask)" "$do_tp"
+  echo
+  section refactoring "## Refactoring checks (old and new side by side)" 0  # bench/speed_ab.py, by hand
 } > "$out/RESULTS.md"
 mv "$out/RESULTS.md" "$here/RESULTS.md"
 echo "wrote $here/RESULTS.md"
