@@ -2,7 +2,7 @@
 """Batch throughput: records per second on the same 1000 generated records (decays, FRF tables,
 swept sines, one invalid in 25; python/tests/records.py, seed 2) for
 
-- the CLI batch, `sdof-id DIR --json -q -j2`;
+- the CLI batch, `sdof-id FILES --json -q -j2`;
 - sdofid.identify_many(paths, threads=1 and 2) (the GIL released: threads scale);
 - sdofid.dask.identify(paths) on a distributed.LocalCluster of 1 and 2 worker processes
   (one thread each), timed warm: after the workers have imported sdofid once;
@@ -10,12 +10,14 @@ swept sines, one invalid in 25; python/tests/records.py, seed 2) for
   for decays, a receptance for FRF tables and for the H1 estimate of sweeps), with the
   standard errors from the Jacobian, as one would write it by hand.
 
-Each is timed `--reps` times and the fastest kept (the machine is shared). Needs Debian's
+Each is timed `--reps` times, interleaved, and the fastest kept (the machine is shared), with
+the CPU time of the process tree beside the wall time. Needs Debian's
 python3-scipy for the peer (`apt-get install python3-scipy`; not a dependency of the build).
 
     /usr/bin/python3 bench/throughput.py BUILD_DIR [--records 1000] [--reps 2] [--markdown OUT]
 """
 import argparse
+import importlib
 import math
 import os
 import subprocess
@@ -28,16 +30,6 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "python", "tests"))
 import records  # noqa: E402
-
-
-def best_of(reps, f):
-    """The fastest wall time of `reps` runs of f() (and the last result)."""
-    best, out = math.inf, None
-    for _ in range(reps):
-        t0 = time.perf_counter()
-        out = f()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
 
 
 # ---- The peer: scipy least_squares ------------------------------------------------------------
@@ -132,11 +124,37 @@ def median_rel_error(estimates, truth):
     return 100 * np.median(ef), 100 * np.median(ez), len(ef)
 
 
+def cpu_s():
+    """CPU seconds of this process, its live children (the Dask workers) and its reaped ones
+    (the CLI): the work done, whatever share of the machine the run got."""
+    import resource
+
+    import psutil  # a dependency of distributed
+    me = psutil.Process()
+    live = 0.0
+    for c in me.children(recursive=True):
+        try:
+            t = c.cpu_times()
+            live += t.user + t.system
+        except psutil.Error:
+            pass
+    dead = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + live + dead.ru_utime + dead.ru_stime
+
+
+def measure(f):
+    c0, t0 = cpu_s(), time.perf_counter()
+    out = f()
+    return time.perf_counter() - t0, cpu_s() - c0, out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("build")
     ap.add_argument("--records", type=int, default=1000)
     ap.add_argument("--reps", type=int, default=2)
+    ap.add_argument("--peer-every", type=int, default=4,
+                    help="the peer runs on every Nth record (it is the slowest)")
     ap.add_argument("--markdown")
     a = ap.parse_args()
     sys.path.insert(0, os.path.join(a.build, "python"))
@@ -145,59 +163,83 @@ def main():
     from distributed import Client, LocalCluster
 
     cli = os.path.join(a.build, "sdof-id")
-    rows = []
     with tempfile.TemporaryDirectory() as tmp:
         truth = []
         paths = records.write_records(tmp, a.records, seed=2, truth=truth)
         n = len(paths)
 
         def run_cli():
-            return subprocess.run([cli, tmp, "--json", "-q", "-j2"], capture_output=True)
+            out = subprocess.run([cli, "--json", "-q", "-j2", *paths], capture_output=True)
+            assert out.stdout.count(b"\n") == n, out.stderr[-500:]
+            return out
 
-        t_cli, _ = best_of(a.reps, run_cli)
-        rows.append(("CLI batch `sdof-id DIR --json -j2`", 2, t_cli))
-        many = {}
+        runs = {"CLI batch `sdof-id FILES --json -j2`": (2, run_cli)}
         for threads in (1, 2):
-            t, df = best_of(a.reps, lambda: sdofid.identify_many(paths, threads=threads,
+            runs[f"`identify_many(threads={threads})`"] = (
+                threads, lambda th=threads: sdofid.identify_many(paths, threads=th,
                                                                  progress=False))
-            many[threads] = df
-            rows.append((f"`identify_many(threads={threads})`", threads, t))
+        clusters = []
         for workers in (1, 2):
             t0 = time.perf_counter()
-            with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                              dashboard_address=None) as cluster, Client(cluster):
-                start = time.perf_counter() - t0
-                sdofid.dask.identify(paths[:4]).compute()  # workers import sdofid
-                t, ddf = best_of(a.reps, lambda: sdofid.dask.identify(paths).compute())
-            same = ddf.reset_index(drop=True).equals(many[2])
-            rows.append((f"`sdofid.dask.identify`, LocalCluster({workers} worker"
-                         f"{'s' if workers > 1 else ''}; start {start:.1f} s)"
-                         f"{'' if same else ' (DIFFERENT NUMBERS)'}", workers, t))
-        t_peer, peer_est = best_of(1, lambda: peer(paths))
-        rows.append(("peer: loadtxt + scipy `least_squares` loop", 1, t_peer))
-        top = many[2][many[2].part == "record"]
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=":0")
+            client = Client(cluster, set_as_default=False)
+            start = time.perf_counter() - t0
+            client.run(importlib.import_module, "sdofid.dask")  # every worker imports sdofid
+            client.compute(sdofid.dask.identify(paths[:4])).result()
+            clusters.append((cluster, client))
+            runs[f"`sdofid.dask.identify`, LocalCluster({workers} worker"
+                 f"{'s' if workers > 1 else ''}; started in {start:.1f} s)"] = (
+                workers, lambda cl=client: cl.compute(sdofid.dask.identify(paths)).result())
+        best = {name: (math.inf, math.inf, None) for name in runs}
+        for _ in range(a.reps):  # interleaved: each rep runs every configuration once
+            for name, (_, f) in runs.items():
+                wall, cpu, out = measure(f)
+                if wall < best[name][0]:
+                    best[name] = (wall, cpu, out)
+        for cluster, client in clusters:
+            client.close()
+            cluster.close()
+        some = paths[::a.peer_every]
+        t_peer, c_peer, peer_est = measure(lambda: peer(some))
+        many = best["`identify_many(threads=2)`"][2]
+        dask_frames = [v[2] for k, v in best.items() if "LocalCluster" in k]
+        same = all(d.reset_index(drop=True).equals(many) for d in dask_frames)
+        top = many[many.part == "record"]
         ours = list(zip(top.natural_frequency_hz, top.damping_ratio))
-        acc_ours = median_rel_error(ours, truth)
-        acc_peer = median_rel_error(peer_est, truth)
+        acc_ours = median_rel_error(ours[::a.peer_every], truth[::a.peer_every])
+        acc_peer = median_rel_error(peer_est, truth[::a.peer_every])
 
+    t_cli = best["CLI batch `sdof-id FILES --json -j2`"][0]
     load = os.getloadavg()
     lines = ["## Batch throughput (Python, Dask)", "",
              f"{n} generated records (python/tests/records.py, seed 2: decays, FRF tables and "
-             "swept sines in turn, one invalid in 25), fastest of "
-             f"{a.reps} runs (the peer: 1), `bench/throughput.py`. Load average at the end "
-             f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on {os.cpu_count()} cores (the machine "
-             "is shared: absolute figures move with the load, the ratios less).", "",
-             "| run | cores used | wall s | records/s | vs CLI batch |", "|---|---|---|---|---|"]
-    for name, cores, t in rows:
-        lines.append(f"| {name} | {cores} | {t:.2f} | {n / t:.0f} | {t / t_cli:.2f}x |")
-    lines += ["", f"Accuracy on the {acc_ours[2]} valid records (median relative error): sdofid "
-              f"f_n {acc_ours[0]:.3g} %, zeta {acc_ours[1]:.3g} %; the peer on {acc_peer[2]} "
-              f"f_n {acc_peer[0]:.3g} %, zeta {acc_peer[1]:.3g} %.", ""]
-    t1 = [t for name, _, t in rows if "threads=1" in name][0]
-    t2 = [t for name, _, t in rows if "threads=2" in name][0]
-    d1, d2 = [t for name, _, t in rows if "LocalCluster" in name]
-    lines += [f"Scaling: identify_many 1 -> 2 threads {t1 / t2:.2f}x; Dask 1 -> 2 workers "
-              f"{d1 / d2:.2f}x; Dask (2 workers) / CLI batch (-j2) wall time {d2 / t_cli:.2f}x."]
+             "swept sines in turn, one invalid in 25), `bench/throughput.py`: each run the "
+             f"fastest of {a.reps}, the runs interleaved; the Dask clusters started beforehand "
+             "and warmed (their workers had imported sdofid); the peer on every "
+             f"{a.peer_every}th record, once. CPU s: of this process and its children (the "
+             "CLI, the Dask workers): the work done, whatever share of the machine the run got. "
+             f"Load average at the end {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on "
+             f"{os.cpu_count()} cores. Dask and identify_many frames identical: {same}.", "",
+             "| run | threads / workers | wall s | records/s | wall vs CLI batch | CPU s | "
+             "CPU ms / record | CPU / wall |", "|---|---|---|---|---|---|---|---|"]
+    for name, (cores, _) in runs.items():
+        wall, cpu, _ = best[name]
+        lines.append(f"| {name} | {cores} | {wall:.2f} | {n / wall:.0f} | {wall / t_cli:.2f}x | "
+                     f"{cpu:.1f} | {1000 * cpu / n:.1f} | {cpu / wall:.2f} |")
+    m = len(some)
+    lines.append(f"| peer: loadtxt + scipy `least_squares` loop ({m} records) | 1 | {t_peer:.2f} | "
+                 f"{m / t_peer:.0f} | {t_peer * n / m / t_cli:.2f}x (per record) | "
+                 f"{c_peer:.1f} | {1000 * c_peer / m:.1f} | {c_peer / t_peer:.2f} |")
+    lines += ["", f"Accuracy on the same {acc_ours[2]} valid records (median relative error): "
+              f"sdofid f_n {acc_ours[0]:.3g} %, zeta {acc_ours[1]:.3g} %; the peer f_n "
+              f"{acc_peer[0]:.3g} %, zeta {acc_peer[1]:.3g} % ({acc_peer[2]} answered).", ""]
+    wall = {k: v[0] for k, v in best.items()}
+    t1, t2 = wall["`identify_many(threads=1)`"], wall["`identify_many(threads=2)`"]
+    d1, d2 = [v for k, v in wall.items() if "LocalCluster" in k]
+    lines += [f"Scaling (wall time): identify_many 1 -> 2 threads {t1 / t2:.2f}x; Dask 1 -> 2 "
+              f"workers {d1 / d2:.2f}x; Dask (2 workers) / CLI batch (-j2) {d2 / t_cli:.2f}x.", "",
+              "When the machine is loaded, wall-time scaling says little: Linux groups a session's threads and processes (sched_autogroup) and gives the group a share of the CPU that does not grow with its threads; CPU / wall is that share. Compare the CPU ms per record then, and time scaling on an idle machine."]
     text = "\n".join(lines) + "\n"
     print(text)
     if a.markdown:

@@ -114,7 +114,7 @@ def main():
         many = timed("identify_many(threads=2)",
                      lambda: sdofid.identify_many(paths, threads=2, progress=False))
         with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                          dashboard_address=None) as cluster, Client(cluster):
+                          dashboard_address=":0") as cluster, Client(cluster):
             on_dask = timed("sdofid.dask.identify, LocalCluster(2 processes)",
                             lambda: sdofid.dask.identify(paths).compute())
     problems = compare(cli_objs, many, "identify_many") + compare(cli_objs, on_dask, "dask")
