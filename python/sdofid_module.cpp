@@ -282,6 +282,32 @@ PYBIND11_MODULE(sdofid, m) {
       .def_readonly("nrmse", &sdofid::FitQuality::nrmse)
       .def_readonly("residual_rms", &sdofid::FitQuality::residual_rms);
 
+  py::class_<sdofid::ModeEstimate>(m, "ModeEstimate",
+                                   "One mode: f_n, zeta, their standard errors, and its amplitude "
+                                   "(decays) or residue magnitude (FRFs) per channel.")
+      .def_readonly("natural_frequency_hz", &sdofid::ModeEstimate::natural_frequency_hz)
+      .def_readonly("natural_frequency_hz_std", &sdofid::ModeEstimate::natural_frequency_hz_std)
+      .def_readonly("damping_ratio", &sdofid::ModeEstimate::damping_ratio)
+      .def_readonly("damping_ratio_std", &sdofid::ModeEstimate::damping_ratio_std)
+      .def_readonly("amplitude", &sdofid::ModeEstimate::amplitude);
+
+  py::class_<sdofid::ChannelResult>(m, "ChannelResult",
+                                    "One channel's own identification in a record of several.")
+      .def_readonly("channel", &sdofid::ChannelResult::channel)
+      .def_property_readonly("role",
+                             [](const sdofid::ChannelResult& c) { return std::string(sdofid::to_string(c.role)); })
+      .def_readonly("quantity", &sdofid::ChannelResult::quantity)
+      .def_readonly("estimate", &sdofid::ChannelResult::estimate)
+      .def_readonly("modes", &sdofid::ChannelResult::modes);
+
+  py::class_<sdofid::ColumnBelief>(m, "ColumnBelief",
+                                   "What the tool believed of a column: role, quantity, and why.")
+      .def_readonly("channel", &sdofid::ColumnBelief::channel)
+      .def_property_readonly("role",
+                             [](const sdofid::ColumnBelief& c) { return std::string(sdofid::to_string(c.role)); })
+      .def_readonly("quantity", &sdofid::ColumnBelief::quantity)
+      .def_readonly("basis", &sdofid::ColumnBelief::basis);
+
   using Id = sdofid::Identification;
   py::class_<Id>(m, "Identification",
                  "Everything identified from one record: the same numbers as sdof-id --json.")
@@ -319,6 +345,9 @@ PYBIND11_MODULE(sdofid, m) {
       .def_readonly("samples", &Id::samples)
       .def_readonly("samples_used", &Id::samples_used)
       .def_readonly("mass_kg", &Id::mass_kg)
+      .def_readonly("modes", &Id::modes, "every mode, sorted by frequency")
+      .def_readonly("channels", &Id::channels, "several responses: each channel's own")
+      .def_readonly("columns", &Id::columns, "time records: what each column was taken for")
       .def_property_readonly(
           "window_s",
           [](const Id& id) { return py::make_tuple(id.window_start_s, id.window_end_s); })

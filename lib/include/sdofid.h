@@ -61,6 +61,7 @@ extern "C" {
 #define SDOFID_KIND_FREE_DECAY 1
 #define SDOFID_KIND_FRF 2
 #define SDOFID_KIND_SWEEP 3
+#define SDOFID_KIND_IMPACT 4 /* a hammer test: force pulse and response(s) */
 
 /* Estimators (sdofid_result.method); 0 = another one (its name is in the JSON "method"). */
 #define SDOFID_METHOD_OTHER 0

@@ -142,8 +142,9 @@ TEST(Cli, MissingFileDirectoryAndUsageErrors) {
   EXPECT_NE(r.out.find("--band"), std::string::npos);
 }
 
-TEST(Cli, AmbiguousColumnsAreListed) {
-  // Three channels after time and no --column: an error that lists them.
+TEST(Cli, SeveralColumnsAreEachIdentified) {
+  // Three channels after time, nothing said and no --column: each is identified on its own
+  // (`channels`); ramps bound no f_n or zeta, so no joint estimate lends them a precision.
   const auto dir = std::filesystem::temp_directory_path() / ("sdofid-amb-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto file = dir / "three.csv";
@@ -152,10 +153,14 @@ TEST(Cli, AmbiguousColumnsAreListed) {
     o << "time_s,a,b,c\n";
     for (int i = 0; i < 100; ++i) o << i * 0.01 << "," << i << "," << -i << "," << 2 * i << "\n";
   }
-  const CliRun r = run_cli({file.string()});
-  EXPECT_NE(r.exit_code, 0);
-  for (const char* name : {"a", "b", "c"}) EXPECT_NE(r.err.find(name), std::string::npos);
-  EXPECT_NE(r.err.find("--column"), std::string::npos) << r.err;
+  const CliRun r = run_cli({"--json", file.string()});
+  const auto j = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_TRUE(j.is_object()) << r.out << r.err;
+  ASSERT_TRUE(j.contains("channels"));
+  ASSERT_EQ(j["channels"].size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(j["channels"][k]["channel"], std::string(1, char('a' + k)));
+  EXPECT_NE(j["method"], "joint_time_fit");
+  EXPECT_TRUE(j["natural_frequency_hz_std"].is_null()) << j["natural_frequency_hz_std"];
   std::filesystem::remove_all(dir);
 }
 

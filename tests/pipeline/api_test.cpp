@@ -252,8 +252,11 @@ TEST(ApiSweep, BothRoutesGiveTheFileResults) {
     FileOptions fo;
     fo.frf = frf;
     fo.identify.model = FrfModel::kAccelerance;
-    const auto from_file = identify_file(path, fo);
+    auto from_file = identify_file(path, fo);
     ASSERT_TRUE(from_file) << from_file.error().to_string();
+    // The file route also says what it took each named column for; bare arrays have no names.
+    if (!frf) EXPECT_EQ(from_file->columns.size(), 2u);
+    from_file->columns.clear();
     EXPECT_EQ(to_json(*id), to_json(*from_file)) << (frf ? "FRF route" : "time-domain route");
   }
 }

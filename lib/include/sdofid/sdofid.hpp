@@ -7,11 +7,13 @@
 #include "sdofid/core/error.hpp"
 #include "sdofid/core/record.hpp"
 #include "sdofid/dsp/peaks.hpp"
+#include "sdofid/dsp/pulse.hpp"
 #include "sdofid/dsp/spectrum.hpp"
 #include "sdofid/estimators/half_power.hpp"
 #include "sdofid/estimators/log_decrement.hpp"
 #include "sdofid/fit/decay_fit.hpp"
 #include "sdofid/fit/frf_fit.hpp"
+#include "sdofid/fit/joint_decay_fit.hpp"
 #include "sdofid/fit/sweep.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
@@ -23,7 +25,9 @@
 #include "sdofid/output/report.hpp"
 #include "sdofid/pipeline/api.hpp"
 #include "sdofid/pipeline/batch.hpp"
+#include "sdofid/pipeline/classify.hpp"
 #include "sdofid/pipeline/identify.hpp"
+#include "sdofid/pipeline/identify_multi.hpp"
 
 namespace sdofid {
 inline constexpr std::string_view kVersion = "0.1.0";

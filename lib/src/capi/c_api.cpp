@@ -63,6 +63,7 @@ int kind_code(std::string_view kind) {
   if (kind == "free_decay") return SDOFID_KIND_FREE_DECAY;
   if (kind == "frf") return SDOFID_KIND_FRF;
   if (kind == "sweep") return SDOFID_KIND_SWEEP;
+  if (kind == "impact") return SDOFID_KIND_IMPACT;
   return 0;
 }
 

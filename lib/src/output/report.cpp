@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "output/format.hpp"
+#include "sdofid/pipeline/classify.hpp"
 
 namespace sdofid {
 namespace {
@@ -32,6 +33,54 @@ ordered_json estimate_json(const Estimate& e) {
   return j;
 }
 
+void put_numbers(ordered_json& j, const ModeEstimate& m) {
+  j["natural_frequency_hz"] = num(m.natural_frequency_hz);
+  j["natural_frequency_hz_std"] = num(m.natural_frequency_hz_std);
+  j["damping_ratio"] = num(m.damping_ratio);
+  j["damping_ratio_std"] = num(m.damping_ratio_std);
+}
+
+ordered_json modes_json(const std::vector<ModeEstimate>& modes) {
+  ordered_json a = ordered_json::array();
+  for (const auto& m : modes) {
+    ordered_json j;
+    put_numbers(j, m);
+    ordered_json amp = ordered_json::array();
+    for (double v : m.amplitude) amp.push_back(num(v));
+    j["amplitude"] = std::move(amp);
+    a.push_back(std::move(j));
+  }
+  return a;
+}
+
+ordered_json channels_json(const std::vector<ChannelResult>& channels) {
+  ordered_json a = ordered_json::array();
+  for (const auto& c : channels) {
+    ordered_json j;
+    j["channel"] = c.channel;
+    j["role"] = to_string(c.role);
+    j["quantity"] = c.quantity;
+    put_numbers(j, c.estimate);
+    j["status"] = c.status == Status::kOk ? "ok" : "suspect";
+    if (!c.modes.empty()) j["modes"] = modes_json(c.modes);
+    a.push_back(std::move(j));
+  }
+  return a;
+}
+
+ordered_json columns_json(const std::vector<ColumnBelief>& columns) {
+  ordered_json a = ordered_json::array();
+  for (const auto& c : columns) {
+    ordered_json j;
+    j["channel"] = c.channel;
+    j["role"] = to_string(c.role);
+    j["quantity"] = c.quantity;
+    j["basis"] = c.basis;
+    a.push_back(std::move(j));
+  }
+  return a;
+}
+
 std::string dump(const ordered_json& j, int indent) {
   return j.dump(indent < 0 ? -1 : indent, ' ', false, ordered_json::error_handler_t::replace);
 }
@@ -41,6 +90,55 @@ using detail::fmt;
 std::string pad(std::string s, std::size_t w, bool right = false) {
   if (s.size() >= w) return s;
   return right ? std::string(w - s.size(), ' ') + s : s + std::string(w - s.size(), ' ');
+}
+
+std::string number_pm(const char* f, double v, const char* fs, double s) {
+  std::string out = fmt(f, v);
+  if (!std::isnan(s)) out += " +- " + fmt(fs, s);
+  return out;
+}
+
+// What the tool believed of each column: "  columns: force_N force (unit), accel_g response,
+// acceleration (unit)".
+std::string columns_text(const Identification& id) {
+  if (id.columns.empty()) return "";
+  std::string out = "  columns:";
+  for (std::size_t k = 0; k < id.columns.size(); ++k) {
+    const ColumnBelief& c = id.columns[k];
+    out += std::string(k ? "," : "") + " " + c.channel + " = " + std::string(to_string(c.role));
+    if (!c.quantity.empty() && c.quantity != "force") out += ", " + c.quantity;
+    out += " (by " + c.basis + ")";
+  }
+  return out + "\n\n";
+}
+
+std::string channels_text(const Identification& id) {
+  if (id.channels.empty()) return "";
+  const std::size_t wc = 22, wn = 26;
+  std::string out = "  " + pad("channel", wc) + pad("f_n [Hz]", wn) + pad("zeta", wn) + "quantity\n";
+  for (const auto& c : id.channels) {
+    out += "  " + pad(c.channel, wc) +
+           pad(number_pm("%.6g", c.estimate.natural_frequency_hz, "%.2g", c.estimate.natural_frequency_hz_std), wn) +
+           pad(number_pm("%.5g", c.estimate.damping_ratio, "%.2g", c.estimate.damping_ratio_std), wn) +
+           (c.quantity.empty() ? "-" : c.quantity) + "\n";
+  }
+  return out + "\n";
+}
+
+// The modes table, when the record holds more than one.
+std::string modes_text(const Identification& id) {
+  if (id.modes.size() < 2) return "";
+  const std::size_t wn = 26;
+  std::string out = "  " + pad("mode", 6) + pad("f_n [Hz]", wn) + pad("zeta", wn) + "amplitude\n";
+  for (std::size_t k = 0; k < id.modes.size(); ++k) {
+    const ModeEstimate& m = id.modes[k];
+    std::string amp;
+    for (double a : m.amplitude) amp += (amp.empty() ? "" : ", ") + fmt("%.3g", a);
+    out += "  " + pad(std::to_string(k + 1), 6) +
+           pad(number_pm("%.6g", m.natural_frequency_hz, "%.2g", m.natural_frequency_hz_std), wn) +
+           pad(number_pm("%.5g", m.damping_ratio, "%.2g", m.damping_ratio_std), wn) + amp + "\n";
+  }
+  return out + "\n";
 }
 
 }  // namespace
@@ -61,6 +159,9 @@ std::string to_json(const Identification& id, int indent) {
   ordered_json est = ordered_json::array();
   for (const auto& e : id.estimates) est.push_back(estimate_json(e));
   j["estimates"] = std::move(est);
+  if (!id.modes.empty()) j["modes"] = modes_json(id.modes);
+  if (!id.channels.empty()) j["channels"] = channels_json(id.channels);
+  if (!id.columns.empty()) j["columns"] = columns_json(id.columns);
   ordered_json fit;
   fit["converged"] = id.fit.converged;
   fit["termination"] = id.fit.termination;
@@ -114,6 +215,9 @@ std::string format_report(const Identification& id) {
     out += "  damping coeff.     c    = " + fmt("%.6g", id.physical->damping_n_s_per_m) + " N s/m\n";
   }
   out += "  recommended: " + r.method + "\n\n";
+  out += columns_text(id);
+  out += channels_text(id);
+  out += modes_text(id);
 
   const std::size_t wm = 26, wn = 26;
   out += "  " + pad("method", wm) + pad("f_n [Hz]", wn) + pad("zeta", wn) + "f_d [Hz]\n";

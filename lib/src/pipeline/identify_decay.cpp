@@ -11,6 +11,7 @@
 
 #include "fit/fit_quality.hpp"
 #include "dsp/median.hpp"
+#include "pipeline/modes.hpp"
 #include "sdofid/fit/decay_fit.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/estimators/log_decrement.hpp"
@@ -843,6 +844,13 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     id.estimates.push_back(s);
   }
   id.recommended = fit_est;
+  // Every mode of the fit (issue 21, item 6); the identified one with the estimate's own stds.
+  id.modes = detail::decay_fit_modes(f);
+  for (auto& m : id.modes) {
+    if (m.natural_frequency_hz != f.mode.natural_frequency_hz) continue;
+    m.natural_frequency_hz_std = fit_est.natural_frequency_hz_std;
+    m.damping_ratio_std = fit_est.damping_ratio_std;
+  }
 
   id.fit = detail::fit_quality(f);
   if (!f.converged) id.warnings.push_back("the time-domain fit did not converge: " + f.termination);
@@ -852,7 +860,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   }
   if (!extra.empty()) {
     id.warnings.push_back(std::to_string(extra.size()) +
-                          " weaker mode(s) ride along; fitted alongside as nuisance modes (use "
+                          " weaker mode(s) ride along; fitted alongside and listed under modes (use "
                           "--band to choose another mode)");
   }
   if (opt.mass_kg) {

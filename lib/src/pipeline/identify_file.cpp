@@ -4,7 +4,9 @@
 #include "io/file_kind.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
+#include "sdofid/pipeline/classify.hpp"
 #include "sdofid/pipeline/identify.hpp"
+#include "sdofid/pipeline/identify_multi.hpp"
 #include "sdofid/io/uff.hpp"
 
 namespace sdofid {
@@ -42,6 +44,23 @@ Expected<Identification> from_uff(const std::filesystem::path& path, const FileO
   return identify_frf(*frf, o.identify);
 }
 
+// The route of a time record by its classification (with nothing chosen on the command line).
+Expected<Identification> route_time_record(const TimeRecord& rec, const RecordPlan& plan,
+                                           const IdentifyOptions& options) {
+  switch (plan.kind) {
+    case RecordClass::kFreeDecay:
+      return identify_free_decay(rec, plan.responses.empty() ? 0 : plan.responses.front(), options);
+    case RecordClass::kMultiResponse:
+      return identify_responses(rec, plan, options);
+    case RecordClass::kImpact:
+      return identify_impact(rec, plan, options);
+    case RecordClass::kSweep:
+      break;
+  }
+  return identify_sweep(rec, plan.input.value_or(0), plan.responses.empty() ? 1 : plan.responses.front(),
+                        false, options);
+}
+
 }  // namespace
 
 Expected<Identification> identify_file(const std::filesystem::path& path, const FileOptions& o) {
@@ -68,10 +87,18 @@ Expected<Identification> identify_file(const std::filesystem::path& path, const 
   if (!rec) return std::unexpected(rec.error());
   const std::size_t channels = rec->channels.size();
   const bool sweep_chosen = !o.input.empty() || !o.output.empty();
-  if (!o.column.empty() || channels == 1 || (!sweep_chosen && !o.frf && channels > 2)) {
+  if (!o.column.empty() || (channels == 1 && (sweep_chosen || o.frf))) {
     auto ch = select_channel(*rec, o.column);
     if (!ch) return std::unexpected(ch.error());
     return identify_free_decay(*rec, *ch, o.identify);
+  }
+  if (!sweep_chosen && !o.frf) {
+    // What the record is, from its names and signals (issue 21, item 1).
+    const RecordPlan plan = classify_record(*rec);
+    Expected<Identification> id = route_time_record(*rec, plan, o.identify);
+    // What each column was taken for, where there was a choice (two channels or more).
+    if (id && rec->channels.size() > 1) id->columns = column_beliefs(plan);
+    return id;
   }
   // Input/output record: input defaults to the first channel, output to the next.
   std::size_t in = 0, out = 1;

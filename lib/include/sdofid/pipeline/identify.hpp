@@ -115,6 +115,14 @@ struct BackbonePoint {
   ModeEstimate estimate;
 };
 
+/// What the tool believed of one column of a time record, and why (issue 21, item 1).
+struct ColumnBelief {
+  std::string channel;                        ///< the column name
+  ChannelRole role = ChannelRole::kResponse;
+  std::string quantity;                       ///< "acceleration", ..., or empty when unknown
+  std::string basis;                          ///< what said so: "name", "unit", "shape", "default"
+};
+
 /// Everything identified from one record; the same numbers the CLI prints and writes as JSON.
 struct Identification {
   std::string kind;    ///< "free_decay", "frf" or "sweep"
@@ -138,6 +146,7 @@ struct Identification {
   std::vector<HitResult> hits;           ///< several decays: each one's own
   DampingModel damping_model = DampingModel::kViscous;
   std::vector<BackbonePoint> backbone;   ///< amplitude-dependent decays
+  std::vector<ColumnBelief> columns;     ///< time records: each column's believed role
   std::vector<std::string> warnings;
   Curves curves;
   std::string report;            ///< a short human-readable summary

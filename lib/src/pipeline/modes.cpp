@@ -1,0 +1,39 @@
+// The modes of a fitted decay (issue 21, item 6).
+#include "pipeline/modes.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sdofid::detail {
+
+double mode_amplitude(const ModeFit& m) noexcept {
+  const double wn = kTwoPi * m.natural_frequency_hz, z = m.damping_ratio;
+  if (!(z < 1.0)) return std::abs(m.initial_displacement) + std::abs(m.initial_velocity) / wn;
+  const double wd = wn * std::sqrt(1.0 - z * z);
+  return std::hypot(m.initial_displacement, (m.initial_velocity + z * wn * m.initial_displacement) / wd);
+}
+
+void sort_by_frequency(std::vector<ModeEstimate>& modes) {
+  std::stable_sort(modes.begin(), modes.end(), [](const ModeEstimate& a, const ModeEstimate& b) {
+    return a.natural_frequency_hz < b.natural_frequency_hz;
+  });
+}
+
+std::vector<ModeEstimate> decay_fit_modes(const DecayFitResult& fit) {
+  std::vector<ModeEstimate> out;
+  auto add = [&](const ModeFit& m) {
+    ModeEstimate e;
+    e.natural_frequency_hz = m.natural_frequency_hz;
+    e.natural_frequency_hz_std = m.natural_frequency_hz_std;
+    e.damping_ratio = m.damping_ratio;
+    e.damping_ratio_std = m.damping_ratio_std;
+    e.amplitude = {mode_amplitude(m)};
+    out.push_back(std::move(e));
+  };
+  add(fit.mode);
+  for (const auto& m : fit.extra_modes) add(m);
+  sort_by_frequency(out);
+  return out;
+}
+
+}  // namespace sdofid::detail

@@ -1,0 +1,22 @@
+// Private: the modes of a fitted decay as Identification::modes lists them (issue 21, item 6).
+#pragma once
+
+#include <vector>
+
+#include "sdofid/fit/decay_fit.hpp"
+#include "sdofid/pipeline/identify.hpp"
+
+namespace sdofid::detail {
+
+/// The initial envelope of a fitted mode: sqrt(d0^2 + ((v0 + zeta w_n d0) / w_d)^2)
+/// (THEORY.md section 2, eq. 60); |d0| + |v0| / w_n when not under-damped.
+[[nodiscard]] double mode_amplitude(const ModeFit& mode) noexcept;
+
+/// Every mode of a decay fit (the identified one and the nuisance modes the F test admitted),
+/// with its amplitude in the one channel, sorted by frequency.
+[[nodiscard]] std::vector<ModeEstimate> decay_fit_modes(const DecayFitResult& fit);
+
+/// Sorts modes by frequency.
+void sort_by_frequency(std::vector<ModeEstimate>& modes);
+
+}  // namespace sdofid::detail
