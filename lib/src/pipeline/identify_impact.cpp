@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "pipeline/modes.hpp"
 #include "sdofid/dsp/pulse.hpp"
 #include "sdofid/fit/sweep.hpp"
 #include "sdofid/pipeline/identify_multi.hpp"
@@ -26,11 +27,6 @@ std::string num(double v, int digits = 5) {
 // choice in impact testing, where the window's added damping is then a known correction).
 constexpr double kResidualEnvelope = 0.01;
 
-double relative_error(const Estimate& e) {
-  const double r = std::hypot(e.natural_frequency_hz_std / e.natural_frequency_hz,
-                              e.damping_ratio_std / e.damping_ratio);
-  return std::isfinite(r) ? r : std::numeric_limits<double>::infinity();
-}
 
 // The record from sample `from` on (the free decay after the hit).
 TimeRecord tail_of(const TimeRecord& rec, std::size_t from) {
@@ -167,7 +163,7 @@ Expected<Identification> identify_impact(const TimeRecord& rec, const RecordPlan
   } else {
     id.estimates.push_back(frf->estimate);
     const Estimate& fe = frf->estimate;
-    if (fe.valid && relative_error(fe) < relative_error(id.recommended)) id.recommended = fe;
+    if (fe.valid && detail::relative_error(fe) < detail::relative_error(id.recommended)) id.recommended = fe;
   }
   if (opt.mass_kg) {
     id.physical = physical_parameters(*opt.mass_kg, id.recommended.natural_frequency_hz,

@@ -36,12 +36,6 @@ ModeEstimate mode_of(const Estimate& e) {
   return m;
 }
 
-double relative_error(const Estimate& e) {
-  const double a = e.natural_frequency_hz_std / e.natural_frequency_hz;
-  const double b = e.damping_ratio_std / e.damping_ratio;
-  const double r = std::hypot(a, b);
-  return std::isfinite(r) ? r : std::numeric_limits<double>::infinity();
-}
 
 std::size_t index_at_or_after(const std::vector<double>& t, double v) {
   return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), v) - t.begin());
@@ -165,7 +159,7 @@ Expected<Identification> identify_responses(const TimeRecord& rec, const RecordP
   }
   std::size_t best = 0;
   for (std::size_t k = 1; k < own.size(); ++k) {
-    if (relative_error(own[k].id.recommended) < relative_error(own[best].id.recommended)) best = k;
+    if (detail::relative_error(own[k].id.recommended) < detail::relative_error(own[best].id.recommended)) best = k;
   }
   Identification id = own[best].id;  // curves, window, fit quality of the best channel
   for (const auto& o : own) id.channels.push_back(channel_result(plan, o));

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sdofid::detail {
 
@@ -11,6 +12,12 @@ double mode_amplitude(const ModeFit& m) noexcept {
   if (!(z < 1.0)) return std::abs(m.initial_displacement) + std::abs(m.initial_velocity) / wn;
   const double wd = wn * std::sqrt(1.0 - z * z);
   return std::hypot(m.initial_displacement, (m.initial_velocity + z * wn * m.initial_displacement) / wd);
+}
+
+double relative_error(const Estimate& e) noexcept {
+  const double r = std::hypot(e.natural_frequency_hz_std / e.natural_frequency_hz,
+                              e.damping_ratio_std / e.damping_ratio);
+  return std::isfinite(r) ? r : std::numeric_limits<double>::infinity();
 }
 
 void sort_by_frequency(std::vector<ModeEstimate>& modes) {

@@ -16,6 +16,10 @@ namespace sdofid::detail {
 /// with its amplitude in the one channel, sorted by frequency.
 [[nodiscard]] std::vector<ModeEstimate> decay_fit_modes(const DecayFitResult& fit);
 
+/// hypot(std(f_n) / f_n, std(zeta) / zeta): how well an estimate is determined (infinite when
+/// a standard error is missing or unbounded), to choose between estimates.
+[[nodiscard]] double relative_error(const Estimate& estimate) noexcept;
+
 /// Sorts modes by frequency.
 void sort_by_frequency(std::vector<ModeEstimate>& modes);
 
