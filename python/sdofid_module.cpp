@@ -305,6 +305,12 @@ void bind_parts(py::module_& m) {
   py::class_<BackbonePoint>(m, "BackbonePoint", "f_n and zeta at one amplitude (nonlinear decays).")
       .def_readonly("amplitude", &BackbonePoint::amplitude, "in the channel's units")
       .def_readonly("estimate", &BackbonePoint::estimate);
+  using sdofid::ColumnBelief;
+  py::class_<ColumnBelief>(m, "ColumnBelief", "What a column of a time record was taken for.")
+      .def_readonly("channel", &ColumnBelief::channel, "the column name")
+      .def_readonly("role", &ColumnBelief::role)
+      .def_readonly("quantity", &ColumnBelief::quantity, "e.g. 'acceleration', or empty")
+      .def_readonly("basis", &ColumnBelief::basis, "'name', 'unit', 'shape' or 'default'");
 }
 
 void bind_estimate(py::module_& m) {
@@ -402,6 +408,7 @@ void bind_identification(py::module_& m) {
       .def_readonly("status", &Id::status, "sdofid.Status.ok or sdofid.Status.suspect")
       .def_readonly("modes", &Id::modes, "every mode, by frequency (ModeEstimate list)")
       .def_readonly("channels", &Id::channels, "each channel's own result (several responses)")
+      .def_readonly("columns", &Id::columns, "what each column was taken for (ColumnBelief list)")
       .def_readonly("hits", &Id::hits, "each decay's own result (several decays in a record)")
       .def_readonly("damping_model", &Id::damping_model)
       .def_readonly("backbone", &Id::backbone, "f_n and zeta against amplitude (nonlinear)")
