@@ -17,4 +17,12 @@ inline std::string fmt(const char* f, double v) {
   return buf;
 }
 
+/// v with `digits` significant digits (printf "%.*g"), as messages and warnings quote numbers;
+/// NaN and infinities as printf writes them.
+inline std::string significant(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
 }  // namespace sdofid::detail

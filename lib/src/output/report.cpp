@@ -53,6 +53,9 @@ ordered_json modes_json(const std::vector<ModeEstimate>& modes) {
   return a;
 }
 
+// The JSON contract's name of a status.
+const char* status_text(Status s) { return s == Status::kSuspect ? "suspect" : "ok"; }
+
 ordered_json channels_json(const std::vector<ChannelResult>& channels) {
   ordered_json a = ordered_json::array();
   for (const auto& c : channels) {
@@ -61,7 +64,7 @@ ordered_json channels_json(const std::vector<ChannelResult>& channels) {
     j["role"] = to_string(c.role);
     j["quantity"] = c.quantity;
     put_numbers(j, c.estimate);
-    j["status"] = c.status == Status::kOk ? "ok" : "suspect";
+    j["status"] = status_text(c.status);
     if (!c.modes.empty()) j["modes"] = modes_json(c.modes);
     a.push_back(std::move(j));
   }
@@ -171,7 +174,7 @@ std::string to_json(const Identification& id, int indent) {
   ordered_json j;
   if (!id.source.empty()) j["file"] = id.source;
   j["kind"] = id.kind;
-  j["status"] = id.status == Status::kSuspect ? "suspect" : "ok";
+  j["status"] = status_text(id.status);
   if (!id.channel.empty()) j["channel"] = id.channel;
   j["method"] = r.method;
   j["natural_frequency_hz"] = num(r.natural_frequency_hz);

@@ -30,6 +30,7 @@
 #include <utility>
 #include <vector>
 
+#include "output/format.hpp"
 #include "dsp/median.hpp"
 #include "fit/fit_quality.hpp"
 #include "pipeline/frf_stages.hpp"
@@ -78,11 +79,7 @@ constexpr std::size_t kMaxWholeTableLines = 2048;  // last look at the whole tab
 constexpr double kPhaseWarningDeg = 45.0;     // |arg G| beyond this: model phase disagrees
 constexpr double kLowCoherence = 0.6;
 
-std::string num(double v, int digits = 6) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+std::string num(double v, int digits = 6) { return detail::significant(v, digits); }
 
 // A local maximum of |H| and its topographic prominence over [first, last).
 struct ProminentPeak {

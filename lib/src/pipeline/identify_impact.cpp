@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "output/format.hpp"
 #include "pipeline/modes.hpp"
 #include "sdofid/dsp/pulse.hpp"
 #include "sdofid/fit/sweep.hpp"
@@ -16,11 +17,7 @@
 namespace sdofid {
 namespace {
 
-std::string num(double v, int digits = 5) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+std::string num(double v, int digits = 5) { return detail::significant(v, digits); }
 
 // The exponential window is applied when the fitted decay leaves more than this fraction of the
 // initial envelope at the record's end, and brings it down to this fraction (1 %: the usual

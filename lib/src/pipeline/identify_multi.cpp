@@ -7,17 +7,14 @@
 #include <string>
 #include <utility>
 
+#include "output/format.hpp"
 #include "pipeline/modes.hpp"
 #include "sdofid/fit/joint_decay_fit.hpp"
 
 namespace sdofid {
 namespace {
 
-std::string num(double v, int digits = 5) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+std::string num(double v, int digits = 5) { return detail::significant(v, digits); }
 
 // Channels whose estimates differ by more than this many combined standard errors disagree
 // (3: a pair of consistent estimates differs by more about 0.3 % of the time).

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "output/format.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/dsp/spectrum.hpp"
 #include "sdofid/fit/sweep.hpp"
@@ -27,11 +28,7 @@
 namespace sdofid {
 namespace {
 
-std::string num(double v, int digits = 5) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+std::string num(double v, int digits = 5) { return detail::significant(v, digits); }
 
 std::string channel_label(const TimeRecord& r, std::size_t i) {
   const Channel& c = r.channels[i];

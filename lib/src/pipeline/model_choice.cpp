@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "output/format.hpp"
 #include "pipeline/frf_route.hpp"
 #include "sdofid/pipeline/identify.hpp"
 
@@ -29,11 +30,7 @@ constexpr double kWeakEvidenceBic = 2.0;
 // "many standard errors off" begins there; 2 flagged 1 in 20 agreeing pairs).
 constexpr double kPoleDisagreementSigmas = 3.0;
 
-std::string num(double v, int digits = 4) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+std::string num(double v, int digits = 4) { return detail::significant(v, digits); }
 
 // The numerator of a shape up to a complex gain: shapes in one class fit the same. Those of
 // one numerator power (THEORY.md section 4) do, but for transmissibility's (1 + i 2 zeta Omega)
