@@ -7,6 +7,7 @@ set(SDOFID_SOURCES
   src/dsp/fft.cpp
   src/dsp/median.cpp
   src/dsp/peaks.cpp
+  src/dsp/pulse.cpp
   src/dsp/spectrum.cpp
   src/dsp/welch.cpp
   src/estimators/half_power.cpp
@@ -15,10 +16,12 @@ set(SDOFID_SOURCES
   src/fit/ceres_support.cpp
   src/fit/decay_fit.cpp
   src/fit/frf_fit.cpp
+  src/fit/joint_decay_fit.cpp
   src/fit/psd_fit.cpp
   src/fit/sweep.cpp
   src/io/csv.cpp
   src/io/frf.cpp
+  src/io/frf_quantity.cpp
   src/io/uff.cpp
   src/model/crlb.cpp
   src/model/oscillator.cpp
@@ -27,11 +30,16 @@ set(SDOFID_SOURCES
   src/output/report.cpp
   src/pipeline/api.cpp
   src/pipeline/batch.cpp
+  src/pipeline/classify.cpp
   src/pipeline/identify_ambient.cpp
   src/pipeline/identify_decay.cpp
   src/pipeline/identify_file.cpp
   src/pipeline/identify_frf.cpp
-  src/pipeline/identify_sweep.cpp)
+  src/pipeline/identify_impact.cpp
+  src/pipeline/identify_multi.cpp
+  src/pipeline/identify_sweep.cpp
+  src/pipeline/model_choice.cpp
+  src/pipeline/modes.cpp)
 list(TRANSFORM SDOFID_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(SDOFID_PRIVATE_HEADERS
   src/dsp/fft.hpp
@@ -39,7 +47,11 @@ set(SDOFID_PRIVATE_HEADERS
   src/fit/ceres_support.hpp
   src/fit/fit_quality.hpp
   src/io/file_kind.hpp
-  src/output/format.hpp)
+  src/output/format.hpp
+  src/pipeline/decay_stages.hpp
+  src/pipeline/frf_route.hpp
+  src/pipeline/frf_stages.hpp
+  src/pipeline/modes.hpp)
 list(TRANSFORM SDOFID_PRIVATE_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 # The public C++ headers (installed under include/sdofid/<stage>/); sdofid/sdofid.hpp forwards
 # every one of them.
@@ -48,6 +60,7 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/core/error.hpp
   sdofid/core/record.hpp
   sdofid/dsp/peaks.hpp
+  sdofid/dsp/pulse.hpp
   sdofid/dsp/spectrum.hpp
   sdofid/dsp/welch.hpp
   sdofid/estimators/half_power.hpp
@@ -55,10 +68,12 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/estimators/random_decrement.hpp
   sdofid/fit/decay_fit.hpp
   sdofid/fit/frf_fit.hpp
+  sdofid/fit/joint_decay_fit.hpp
   sdofid/fit/psd_fit.hpp
   sdofid/fit/sweep.hpp
   sdofid/io/csv.hpp
   sdofid/io/frf.hpp
+  sdofid/io/frf_quantity.hpp
   sdofid/io/uff.hpp
   sdofid/model/crlb.hpp
   sdofid/model/oscillator.hpp
@@ -68,7 +83,9 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/pipeline/ambient.hpp
   sdofid/pipeline/api.hpp
   sdofid/pipeline/batch.hpp
-  sdofid/pipeline/identify.hpp)
+  sdofid/pipeline/classify.hpp
+  sdofid/pipeline/identify.hpp
+  sdofid/pipeline/identify_multi.hpp)
 set(SDOFID_HEADERS ${SDOFID_PUBLIC_HEADERS})
 list(TRANSFORM SDOFID_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/include/)
 set(SDOFID_C_HEADER ${CMAKE_CURRENT_SOURCE_DIR}/include/sdofid.h)

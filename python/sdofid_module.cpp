@@ -98,18 +98,21 @@ RealArray real_array(const py::object& o, const char* name) {
 using OptionalBand = std::optional<std::pair<double, double>>;
 
 sdofid::IdentifyOptions identify_options(const OptionalBand& band, std::optional<double> mass_kg,
-                                         const std::string& model, std::optional<bool> remove_drift,
+                                         const std::optional<std::string>& model, std::optional<bool> remove_drift,
                                          int max_iterations, bool keep_curves) {
   sdofid::IdentifyOptions o;
   if (band) o.band = sdofid::Band{band->first, band->second};
   o.mass_kg = mass_kg;
-  const auto m = sdofid::parse_frf_model(model);
-  if (!m) {
-    throw py::value_error("unknown model '" + model +
-                          "' (receptance, mobility, accelerance, base-relative, transmissibility, "
-                          "eccentric-mass, transmitted-force, seismometer, accelerometer)");
+  if (model) {  // None: the shape the file states, else the one of least BIC
+    const auto m = sdofid::parse_frf_model(*model);
+    if (!m) {
+      throw py::value_error("unknown model '" + *model +
+                            "' (receptance, mobility, accelerance, base-relative, "
+                            "transmissibility, eccentric-mass, transmitted-force, seismometer, "
+                            "accelerometer)");
+    }
+    o.model = *m;
   }
-  o.model = *m;
   o.remove_drift = remove_drift;
   if (max_iterations < 1) throw py::value_error("max_iterations must be >= 1");
   o.max_iterations = max_iterations;
@@ -128,14 +131,14 @@ py::object tuple_or_none(const std::optional<sdofid::Band>& b) {
 
 // Shared keyword arguments, in order.
 #define SDOFID_COMMON_ARGS                                                                        \
-  py::arg("band") = py::none(), py::arg("mass_kg") = py::none(), py::arg("model") = "receptance", \
+  py::arg("band") = py::none(), py::arg("mass_kg") = py::none(), py::arg("model") = py::none(), \
   py::arg("remove_drift") = py::none(), py::arg("max_iterations") = 100,                          \
   py::arg("keep_curves") = false
 
 sdofid::Identification identify_decay(const py::object& samples, std::optional<double> fs,
                                       const py::object& time_s, const std::string& name,
                                       const std::string& source, const OptionalBand& band,
-                                      std::optional<double> mass_kg, const std::string& model,
+                                      std::optional<double> mass_kg, const std::optional<std::string>& model,
                                       std::optional<bool> remove_drift, int max_iterations,
                                       bool keep_curves) {
   sdofid::DecayDataOptions o;
@@ -159,7 +162,7 @@ sdofid::Identification identify_frf(const py::object& frequency_hz, const py::ob
                                     const py::object& coherence, bool magnitude_only,
                                     const std::string& name, const std::string& source,
                                     const OptionalBand& band, std::optional<double> mass_kg,
-                                    const std::string& model, std::optional<bool> remove_drift,
+                                    const std::optional<std::string>& model, std::optional<bool> remove_drift,
                                     int max_iterations, bool keep_curves) {
   sdofid::FrfDataOptions o;
   o.identify = identify_options(band, mass_kg, model, remove_drift, max_iterations, keep_curves);
@@ -190,7 +193,7 @@ sdofid::Identification identify_sweep(const py::object& input, const py::object&
                                       std::optional<double> fs, const py::object& time_s,
                                       bool frequency_domain, const std::string& source,
                                       const OptionalBand& band, std::optional<double> mass_kg,
-                                      const std::string& model, std::optional<bool> remove_drift,
+                                      const std::optional<std::string>& model, std::optional<bool> remove_drift,
                                       int max_iterations, bool keep_curves) {
   sdofid::SweepDataOptions o;
   o.identify = identify_options(band, mass_kg, model, remove_drift, max_iterations, keep_curves);
@@ -215,7 +218,7 @@ sdofid::Identification identify_file(
     const std::filesystem::path& path, const std::optional<std::string>& column,
     const std::optional<std::string>& input, const std::optional<std::string>& output,
     std::optional<double> sample_rate_hz, bool frf, std::optional<std::size_t> block,
-    const OptionalBand& band, std::optional<double> mass_kg, const std::string& model,
+    const OptionalBand& band, std::optional<double> mass_kg, const std::optional<std::string>& model,
     std::optional<bool> remove_drift, int max_iterations, bool keep_curves) {
   sdofid::FileOptions o;
   o.identify = identify_options(band, mass_kg, model, remove_drift, max_iterations, keep_curves);
@@ -302,6 +305,12 @@ void bind_parts(py::module_& m) {
   py::class_<BackbonePoint>(m, "BackbonePoint", "f_n and zeta at one amplitude (nonlinear decays).")
       .def_readonly("amplitude", &BackbonePoint::amplitude, "in the channel's units")
       .def_readonly("estimate", &BackbonePoint::estimate);
+  using sdofid::ColumnBelief;
+  py::class_<ColumnBelief>(m, "ColumnBelief", "What a column of a time record was taken for.")
+      .def_readonly("channel", &ColumnBelief::channel, "the column name")
+      .def_readonly("role", &ColumnBelief::role)
+      .def_readonly("quantity", &ColumnBelief::quantity, "e.g. 'acceleration', or empty")
+      .def_readonly("basis", &ColumnBelief::basis, "'name', 'unit', 'shape' or 'default'");
 }
 
 void bind_estimate(py::module_& m) {
@@ -382,9 +391,24 @@ void bind_identification(py::module_& m) {
       .def_readonly("source", &Id::source, "the file (or the name given), or empty")
       .def_readonly("channel", &Id::channel, "the analysed column(s)")
       .def_readonly("model", &Id::model, "FRF shape fitted ('receptance', ...), empty for decays")
+      .def_property_readonly(
+          "model_source",
+          [](const Id& id) { return std::string(sdofid::to_string(id.model_source)); },
+          "where the FRF shape came from: option, names, header, criterion or default")
+      .def_readonly("model_evidence", &Id::model_evidence)
+      .def_property_readonly(
+          "model_scores",
+          [](const Id& id) {
+            py::list out;
+            for (const auto& s : id.model_scores)
+              out.append(py::make_tuple(std::string(sdofid::to_string(s.model)), s.bic));
+            return out;
+          },
+          "criterion: (shape, BIC) of every candidate, best first")
       .def_readonly("status", &Id::status, "sdofid.Status.ok or sdofid.Status.suspect")
       .def_readonly("modes", &Id::modes, "every mode, by frequency (ModeEstimate list)")
       .def_readonly("channels", &Id::channels, "each channel's own result (several responses)")
+      .def_readonly("columns", &Id::columns, "what each column was taken for (ColumnBelief list)")
       .def_readonly("hits", &Id::hits, "each decay's own result (several decays in a record)")
       .def_readonly("damping_model", &Id::damping_model)
       .def_readonly("backbone", &Id::backbone, "f_n and zeta against amplitude (nonlinear)")

@@ -2,11 +2,20 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <cstdio>
+#include <map>
 #include <numbers>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sdofid/model/simulate.hpp"
+#include "sdofid/output/report.hpp"
 
 namespace sdofid {
 namespace {
@@ -77,6 +86,55 @@ TEST(IdentifyAmbient, BothEstimatorsCoverTheTruthOverAGrid) {
   }
 }
 
+// The reported standard errors against the scatter: a seeded Monte Carlo of 30 records each
+// at zeta 0.02 and 0.05 (200 correlation times, 1 % measurement noise). For each estimator and
+// parameter, z = (estimate - truth) / reported std: |z| < 2 for at least 80 % of the records
+// (95 % nominal; 3 binomial std below it for 30 records), and the rms of z within [0.7, 1.35]
+// (1 +- about 2.5 std of the rms of 30 standard normal z). The random decrement's and the
+// Whittle f_n's std are widened by the factor this Monte Carlo measured (identify_ambient.cpp,
+// kRdStdWidening). 100 bootstrap replicates (200 by default) keep the run short.
+TEST(IdentifyAmbient, StandardErrorsMatchTheScatterInASeededMonteCarlo) {
+  constexpr int kRecords = 30;
+  const std::size_t ch[] = {0};
+  for (double zeta : {0.02, 0.05}) {
+    const double fn = 10.0;
+    std::map<std::string, std::vector<std::pair<double, double>>> z;  // method -> (z_fn, z_zeta)
+    for (int k = 0; k < kRecords; ++k) {
+      const TimeRecord rec = ambient(fn, zeta, 200.0, 200.0, static_cast<std::uint64_t>(1000 + k));
+      AmbientOptions ao;
+      ao.bootstrap_replicates = 100;
+      auto id = identify_ambient(rec, ch, {}, ao);
+      ASSERT_TRUE(id) << id.error().message;
+      for (const char* m : {"whittle_psd", "random_decrement", "recommended"}) {
+        const Estimate* e = std::string(m) == "recommended" ? &id->recommended : find(*id, m);
+        ASSERT_NE(e, nullptr);
+        if (!e->valid) continue;
+        z[m].push_back({(e->natural_frequency_hz - fn) / e->natural_frequency_hz_std,
+                        (e->damping_ratio - zeta) / e->damping_ratio_std});
+      }
+    }
+    for (const auto& [method, zs] : z) {
+      ASSERT_GE(zs.size(), static_cast<std::size_t>(kRecords * 9 / 10)) << method;
+      for (int which = 0; which < 2; ++which) {
+        double inside = 0.0, sum2 = 0.0;
+        for (const auto& [zf, zz] : zs) {
+          const double v = which == 0 ? zf : zz;
+          inside += std::abs(v) < 2.0 ? 1.0 : 0.0;
+          sum2 += v * v;
+        }
+        const double n = static_cast<double>(zs.size());
+        const double coverage = inside / n, rms = std::sqrt(sum2 / n);
+        const char* what = which == 0 ? "f_n" : "zeta";
+        std::printf("zeta %.2f %-16s %-4s coverage(2 std) %.3f rms z %.2f\n", zeta, method.c_str(), what,
+                    coverage, rms);
+        EXPECT_GE(coverage, 0.85) << method << " " << what << " zeta " << zeta;
+        EXPECT_GT(rms, 0.7) << method << " " << what << " zeta " << zeta;
+        EXPECT_LT(rms, 1.35) << method << " " << what << " zeta " << zeta;
+      }
+    }
+  }
+}
+
 TEST(IdentifyAmbient, TooShortARecordIsSuspectOrRefusedWithTheLengthItNeeds) {
   const std::size_t ch[] = {0};
   auto suspect = identify_ambient(ambient(10.0, 0.02, 200.0, 20.0, 5), ch);
@@ -114,6 +172,44 @@ TEST(IdentifyAmbient, HarmonicLinesAreLeftOutAndNamed) {
   ASSERT_NE(e, nullptr);
   EXPECT_LT(std::abs(e->damping_ratio - 0.03), 3.0 * e->damping_ratio_std);
   EXPECT_LT(std::abs(e->natural_frequency_hz - 10.0), 3.0 * e->natural_frequency_hz_std);
+}
+
+// identify_file: a stationary record is ambient by its classification; --kind sets the plan
+// and the result says the option chose it, in JSON and text (free_decay: that route or its
+// refusal);
+// --kind impact with no force channel is a clear refusal.
+TEST(IdentifyAmbient, KindOptionSetsThePlanAndIsReported) {
+  const TimeRecord rec = ambient(10.0, 0.03, 200.0, 300.0, 7);
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("sdofid-ambient-" + std::to_string(::getpid()) + ".csv");
+  {
+    std::ofstream out(path);
+    out << "time_s,accel_g\n";
+    for (std::size_t i = 0; i < rec.size(); ++i) {
+      out << static_cast<double>(i) / rec.sample_rate_hz << "," << rec.channels[0].values[i] << "\n";
+    }
+  }
+  FileOptions o;
+  auto chosen = identify_file(path, o);
+  ASSERT_TRUE(chosen) << chosen.error().message;
+  EXPECT_EQ(chosen->kind, "ambient");
+  EXPECT_EQ(chosen->kind_source, KindSource::kRecord);
+  EXPECT_EQ(to_json(*chosen).find("kind_source"), std::string::npos);
+  o.kind = Route::kAmbient;
+  auto forced = identify_file(path, o);
+  ASSERT_TRUE(forced) << forced.error().message;
+  EXPECT_EQ(forced->kind, "ambient");
+  EXPECT_EQ(forced->kind_source, KindSource::kOption);
+  EXPECT_NE(to_json(*forced).find("\"kind_source\": \"option\""), std::string::npos);
+  EXPECT_NE(format_report(*forced).find("(ambient by --kind"), std::string::npos);
+  o.kind = Route::kFreeDecay;  // the decay route finds no decay in it: refused, not ambient
+  auto decay = identify_file(path, o);
+  EXPECT_TRUE(!decay || decay->kind == "free_decay");
+  o.kind = Route::kImpact;
+  auto impact = identify_file(path, o);
+  ASSERT_FALSE(impact);
+  EXPECT_NE(impact.error().message.find("needs a force channel"), std::string::npos);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "sdofid/core/error.hpp"
 #include "sdofid/core/record.hpp"
 #include "sdofid/dsp/peaks.hpp"
+#include "sdofid/dsp/pulse.hpp"
 #include "sdofid/dsp/spectrum.hpp"
 #include "sdofid/dsp/welch.hpp"
 #include "sdofid/estimators/half_power.hpp"
@@ -14,10 +15,12 @@
 #include "sdofid/estimators/random_decrement.hpp"
 #include "sdofid/fit/decay_fit.hpp"
 #include "sdofid/fit/frf_fit.hpp"
+#include "sdofid/fit/joint_decay_fit.hpp"
 #include "sdofid/fit/psd_fit.hpp"
 #include "sdofid/fit/sweep.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
+#include "sdofid/io/frf_quantity.hpp"
 #include "sdofid/io/uff.hpp"
 #include "sdofid/model/crlb.hpp"
 #include "sdofid/model/oscillator.hpp"
@@ -27,7 +30,9 @@
 #include "sdofid/pipeline/ambient.hpp"
 #include "sdofid/pipeline/api.hpp"
 #include "sdofid/pipeline/batch.hpp"
+#include "sdofid/pipeline/classify.hpp"
 #include "sdofid/pipeline/identify.hpp"
+#include "sdofid/pipeline/identify_multi.hpp"
 
 namespace sdofid {
 inline constexpr std::string_view kVersion = "0.1.0";

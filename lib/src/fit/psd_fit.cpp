@@ -193,14 +193,12 @@ Expected<PsdFitResult> fit_output_spectrum(std::span<const double> frequency_hz,
   q.ln_n0 = std::min(q.ln_n0, ln_psd_max - 1.0);
   q.ln_a = std::min(q.ln_a, ln_psd_max + 1.0);
   problem.SetParameterUpperBound(&q.ln_zeta, 0, 0.0);  // zeta < 1: a resonance
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = o.max_iterations;
-  so.logging_type = ceres::SILENT;
+  detail::SolverSettings so;
+  so.max_iterations = o.max_iterations;
   so.function_tolerance = 1e-12;
   so.parameter_tolerance = 1e-12;
-  ceres::Solver::Summary summary;
-  detail::solve(so, problem, summary);
+  so.gradient_tolerance = 1e-10;  // Ceres' default, as the fit was measured with
+  const ceres::Solver::Summary summary = detail::solve(problem, so);
 
   PsdFitResult r;
   r.lines = lines;

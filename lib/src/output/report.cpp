@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "output/format.hpp"
+#include "sdofid/pipeline/classify.hpp"
 
 namespace sdofid {
 namespace {
@@ -32,6 +33,57 @@ ordered_json estimate_json(const Estimate& e) {
   return j;
 }
 
+void put_numbers(ordered_json& j, const ModeEstimate& m) {
+  j["natural_frequency_hz"] = num(m.natural_frequency_hz);
+  j["natural_frequency_hz_std"] = num(m.natural_frequency_hz_std);
+  j["damping_ratio"] = num(m.damping_ratio);
+  j["damping_ratio_std"] = num(m.damping_ratio_std);
+}
+
+ordered_json modes_json(const std::vector<ModeEstimate>& modes) {
+  ordered_json a = ordered_json::array();
+  for (const auto& m : modes) {
+    ordered_json j;
+    put_numbers(j, m);
+    ordered_json amp = ordered_json::array();
+    for (double v : m.amplitude) amp.push_back(num(v));
+    j["amplitude"] = std::move(amp);
+    a.push_back(std::move(j));
+  }
+  return a;
+}
+
+// The JSON contract's name of a status.
+const char* status_text(Status s) { return s == Status::kSuspect ? "suspect" : "ok"; }
+
+ordered_json channels_json(const std::vector<ChannelResult>& channels) {
+  ordered_json a = ordered_json::array();
+  for (const auto& c : channels) {
+    ordered_json j;
+    j["channel"] = c.channel;
+    j["role"] = to_string(c.role);
+    j["quantity"] = c.quantity;
+    put_numbers(j, c.estimate);
+    j["status"] = status_text(c.status);
+    if (!c.modes.empty()) j["modes"] = modes_json(c.modes);
+    a.push_back(std::move(j));
+  }
+  return a;
+}
+
+ordered_json columns_json(const std::vector<ColumnBelief>& columns) {
+  ordered_json a = ordered_json::array();
+  for (const auto& c : columns) {
+    ordered_json j;
+    j["channel"] = c.channel;
+    j["role"] = to_string(c.role);
+    j["quantity"] = c.quantity;
+    j["basis"] = c.basis;
+    a.push_back(std::move(j));
+  }
+  return a;
+}
+
 std::string dump(const ordered_json& j, int indent) {
   return j.dump(indent < 0 ? -1 : indent, ' ', false, ordered_json::error_handler_t::replace);
 }
@@ -43,6 +95,78 @@ std::string pad(std::string s, std::size_t w, bool right = false) {
   return right ? std::string(w - s.size(), ' ') + s : s + std::string(w - s.size(), ' ');
 }
 
+// "accelerance, from the names (unit '(m/s^2)/N')", "receptance, chosen by BIC (runner-up
+// mobility, BIC +3.2)", "mobility, as given".
+std::string model_text(const Identification& id) {
+  std::string out = id.model;
+  switch (id.model_source) {
+    case ModelSource::kOption:
+      return out + ", as given";
+    case ModelSource::kNames:
+    case ModelSource::kHeader:
+      return out + ", from the " + (id.model_source == ModelSource::kNames ? "names" : "header") +
+             (id.model_evidence.empty() ? "" : " (" + id.model_evidence + ")");
+    case ModelSource::kCriterion:
+      out += ", chosen by BIC";
+      if (id.model_scores.size() > 1)
+        out += " (runner-up " + std::string(to_string(id.model_scores[1].model)) + ", BIC " +
+               fmt("%+.3g", id.model_scores[1].bic - id.model_scores[0].bic) + ")";
+      return out;
+    case ModelSource::kDefault:
+      break;
+  }
+  return out + ", assumed";
+}
+
+std::string number_pm(const char* f, double v, const char* fs, double s) {
+  std::string out = fmt(f, v);
+  if (!std::isnan(s)) out += " +- " + fmt(fs, s);
+  return out;
+}
+
+// What the tool believed of each column: "  columns: force_N force (unit), accel_g response,
+// acceleration (unit)".
+std::string columns_text(const Identification& id) {
+  if (id.columns.empty()) return "";
+  std::string out = "  columns:";
+  for (std::size_t k = 0; k < id.columns.size(); ++k) {
+    const ColumnBelief& c = id.columns[k];
+    out += std::string(k ? "," : "") + " " + c.channel + " = " + std::string(to_string(c.role));
+    if (!c.quantity.empty() && c.quantity != "force") out += ", " + c.quantity;
+    out += " (by " + c.basis + ")";
+  }
+  return out + "\n\n";
+}
+
+std::string channels_text(const Identification& id) {
+  if (id.channels.empty()) return "";
+  const std::size_t wc = 22, wn = 26;
+  std::string out = "  " + pad("channel", wc) + pad("f_n [Hz]", wn) + pad("zeta", wn) + "quantity\n";
+  for (const auto& c : id.channels) {
+    out += "  " + pad(c.channel, wc) +
+           pad(number_pm("%.6g", c.estimate.natural_frequency_hz, "%.2g", c.estimate.natural_frequency_hz_std), wn) +
+           pad(number_pm("%.5g", c.estimate.damping_ratio, "%.2g", c.estimate.damping_ratio_std), wn) +
+           (c.quantity.empty() ? "-" : c.quantity) + "\n";
+  }
+  return out + "\n";
+}
+
+// The modes table, when the record holds more than one.
+std::string modes_text(const Identification& id) {
+  if (id.modes.size() < 2) return "";
+  const std::size_t wn = 26;
+  std::string out = "  " + pad("mode", 6) + pad("f_n [Hz]", wn) + pad("zeta", wn) + "amplitude\n";
+  for (std::size_t k = 0; k < id.modes.size(); ++k) {
+    const ModeEstimate& m = id.modes[k];
+    std::string amp;
+    for (double a : m.amplitude) amp += (amp.empty() ? "" : ", ") + fmt("%.3g", a);
+    out += "  " + pad(std::to_string(k + 1), 6) +
+           pad(number_pm("%.6g", m.natural_frequency_hz, "%.2g", m.natural_frequency_hz_std), wn) +
+           pad(number_pm("%.5g", m.damping_ratio, "%.2g", m.damping_ratio_std), wn) + amp + "\n";
+  }
+  return out + "\n";
+}
+
 }  // namespace
 
 std::string to_json(const Identification& id, int indent) {
@@ -50,6 +174,8 @@ std::string to_json(const Identification& id, int indent) {
   ordered_json j;
   if (!id.source.empty()) j["file"] = id.source;
   j["kind"] = id.kind;
+  if (id.kind_source == KindSource::kOption) j["kind_source"] = "option";
+  j["status"] = status_text(id.status);
   if (!id.channel.empty()) j["channel"] = id.channel;
   j["method"] = r.method;
   j["natural_frequency_hz"] = num(r.natural_frequency_hz);
@@ -57,10 +183,23 @@ std::string to_json(const Identification& id, int indent) {
   j["damping_ratio"] = num(r.damping_ratio);
   j["damping_ratio_std"] = num(r.damping_ratio_std);
   j["damped_frequency_hz"] = num(r.damped_frequency_hz);
-  if (!id.model.empty()) j["model"] = id.model;
+  if (!id.model.empty()) {
+    j["model"] = id.model;
+    j["model_source"] = std::string(to_string(id.model_source));
+    if (!id.model_evidence.empty()) j["model_evidence"] = id.model_evidence;
+    if (!id.model_scores.empty()) {
+      ordered_json scores = ordered_json::array();
+      for (const auto& s : id.model_scores)
+        scores.push_back({{"model", std::string(to_string(s.model))}, {"bic", num(s.bic)}});
+      j["model_scores"] = std::move(scores);
+    }
+  }
   ordered_json est = ordered_json::array();
   for (const auto& e : id.estimates) est.push_back(estimate_json(e));
   j["estimates"] = std::move(est);
+  if (!id.modes.empty()) j["modes"] = modes_json(id.modes);
+  if (!id.channels.empty()) j["channels"] = channels_json(id.channels);
+  if (!id.columns.empty()) j["columns"] = columns_json(id.columns);
   ordered_json fit;
   fit["converged"] = id.fit.converged;
   fit["termination"] = id.fit.termination;
@@ -100,6 +239,7 @@ std::string format_report(const Identification& id) {
   std::string out;
   const Estimate& r = id.recommended;
   out += "sdof-id: " + (id.source.empty() ? std::string("record") : id.source) + " (" + id.kind;
+  if (id.kind_source == KindSource::kOption) out += " by --kind";
   if (!id.channel.empty()) out += ", " + id.channel;
   if (!id.model.empty()) out += ", model " + id.model;
   out += ")\n\n";
@@ -113,7 +253,12 @@ std::string format_report(const Identification& id) {
            fmt("%g", *id.mass_kg) + " kg)\n";
     out += "  damping coeff.     c    = " + fmt("%.6g", id.physical->damping_n_s_per_m) + " N s/m\n";
   }
-  out += "  recommended: " + r.method + "\n\n";
+  out += "  recommended: " + r.method + "\n";
+  if (!id.model.empty()) out += "  model: " + model_text(id) + "\n";
+  out += "\n";
+  out += columns_text(id);
+  out += channels_text(id);
+  out += modes_text(id);
 
   const std::size_t wm = 26, wn = 26;
   out += "  " + pad("method", wm) + pad("f_n [Hz]", wn) + pad("zeta", wn) + "f_d [Hz]\n";

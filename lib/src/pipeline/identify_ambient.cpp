@@ -4,6 +4,8 @@
 //   bootstrap) -> recommendation, agreement, record-length rule -> several channels: FDD.
 #include "sdofid/pipeline/ambient.hpp"
 
+#include "pipeline/modes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -34,6 +36,20 @@ constexpr std::size_t kMinBlockSamples = 64;
 // stationary block of 10 correlation times stays within +-50 % (rms std ~ 1/sqrt(2 * 10)
 // at 3 sigma), a decay that ends in noise or an impact goes far beyond.
 constexpr double kStationaryBlockRatio = 3.0;
+// A short decay in a long record of noise (../shared/cases/decay_low_snr: 4 s of an 8 dB decay
+// in 20 s) raises one block by less than that factor (1.5) but far beyond the scatter of the
+// others: the loudest block is an outlier when it exceeds the median by more than 10 robust
+// std (1.4826 x the median absolute deviation of the block rms) and by 20 %. A seeded Monte
+// Carlo of stationary AR(2) response (30-800 correlation times, zeta 0.002-0.05, 200 records
+// each) put the 99th percentile of that ratio at 4.6-6.5 and its largest value at 8.1.
+constexpr double kOutlierRobustSigmas = 10.0;
+constexpr double kOutlierMinRatio = 1.2;
+// A light decay that rings through the record (its envelope falls to 30 %: the speed bench's
+// "hard" decay) stays within those factors, but its block rms fall block after block: Kendall's
+// tau of block rms against block index is -1. The same seeded Monte Carlo (10-800 correlation
+// times, 300 records each) put its 1st percentile at -0.42 to -0.48 and its least value at
+// -0.63: below -0.7, the level falls.
+constexpr double kFallingTau = -0.7;
 // Gaussian response has kurtosis 3, a sine 1.5, a sine with as much power again in Gaussian
 // noise 2.6; impacts and bursts far above 3. The band [2, 6] keeps response with harmonic
 // lines of up to about half its power, and refuses slowly decaying sines and impacts.
@@ -72,6 +88,16 @@ constexpr std::size_t kMinRdBlocks = 8;
 constexpr std::size_t kMaxRdBlocks = 32;
 constexpr std::uint64_t kBootstrapSeed = 0x5d0f1d;
 
+// --- Standard errors against their scatter. ---
+// A seeded Monte Carlo (tests/pipeline/identify_ambient_test.cpp,
+// StandardErrorsMatchTheScatterInASeededMonteCarlo; 140 records at zeta 0.01-0.05, 200
+// correlation times) measured the rms of (estimate - truth) / std before these factors: random
+// decrement 1.07-1.38 for f_n and 1.14-1.46 for zeta (the block bootstrap over 8-32 blocks
+// misses the correlation of neighbouring blocks), the Whittle f_n 1.18-1.32 (zeta 1.01-1.10:
+// left as it is). The standard errors are widened by the pooled rms, 1.25.
+constexpr double kRdStdWidening = 1.25;
+constexpr double kWhittleFnStdWidening = 1.25;
+
 // --- Honest limits. ---
 // The Whittle estimate of zeta has the asymptotic relative std 1 / sqrt(zeta w_n T) (the
 // Fisher information of the output spectrum, fit/psd_fit.hpp; it is the manifest's
@@ -84,6 +110,7 @@ constexpr double kSuspectCorrelationTimes = 30.0;
 constexpr double kRefuseCorrelationTimes = 10.0;
 // Estimates that differ by more than 3 combined standard errors disagree.
 constexpr double kDisagreementSigmas = 3.0;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 std::string fmt(const char* f, double v) {
   char buf[96];
@@ -96,6 +123,33 @@ double median_of(std::vector<double> v) {
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
+}
+
+// The verdict of the numbers of `t`: stationary, or the reason it is not.
+void set_verdict(StationarityTest& t) {
+  const bool outlier = t.loudest_block_sigmas > kOutlierRobustSigmas && t.loudest_block_ratio > kOutlierMinRatio;
+  if (t.loudest_block_ratio > kStationaryBlockRatio || outlier) {
+    t.reason = "its energy is concentrated in part of the record (a decay or an impact)";
+  } else if (t.quietest_block_ratio < 1.0 / kStationaryBlockRatio || t.block_trend_tau < kFallingTau ||
+             !(t.trend_ratio > 1.0 / kStationaryBlockRatio && t.trend_ratio < kStationaryBlockRatio)) {
+    t.reason = "its level falls or rises over the record (a decay)";
+  } else if (!(t.kurtosis >= kMinStationaryKurtosis && t.kurtosis <= kMaxStationaryKurtosis)) {
+    t.reason = t.kurtosis < kMinStationaryKurtosis
+                   ? "its amplitude is that of a sine, not of random response"
+                   : "its amplitude distribution has heavy tails (impacts or bursts)";
+  } else {
+    t.stationary = true;
+  }
+}
+
+// Kendall's tau of v against its index: (concordant - discordant pairs) / all pairs.
+double kendall_tau(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    for (std::size_t j = i + 1; j < v.size(); ++j) sum += v[j] > v[i] ? 1.0 : (v[j] < v[i] ? -1.0 : 0.0);
+  }
+  const double n = static_cast<double>(v.size());
+  return v.size() < 2 ? 0.0 : sum / (0.5 * n * (n - 1.0));
 }
 
 }  // namespace
@@ -133,6 +187,11 @@ StationarityTest classify_stationarity(std::span<const double> x) {
   const auto [lo, hi] = std::minmax_element(rms.begin(), rms.end());
   t.loudest_block_ratio = *hi / med;
   t.quietest_block_ratio = *lo / med;
+  std::vector<double> deviation(rms.size());
+  for (std::size_t b = 0; b < rms.size(); ++b) deviation[b] = std::abs(rms[b] - med);
+  const double robust_std = 1.4826 * median_of(deviation);
+  t.block_trend_tau = kendall_tau(rms);
+  t.loudest_block_sigmas = robust_std > 0.0 ? (*hi - med) / robust_std : std::numeric_limits<double>::infinity();
   const std::size_t q = kStationarityBlocks / 4;
   double first = 0.0, last = 0.0;
   for (std::size_t b = 0; b < q; ++b) {
@@ -141,18 +200,7 @@ StationarityTest classify_stationarity(std::span<const double> x) {
   }
   t.trend_ratio = first > 0.0 ? std::sqrt(last / first) : kNaN;
   t.kurtosis = m2 > 0.0 ? m4 / (m2 * m2) : kNaN;
-  if (t.loudest_block_ratio > kStationaryBlockRatio) {
-    t.reason = "its energy is concentrated in part of the record (a decay or an impact)";
-  } else if (t.quietest_block_ratio < 1.0 / kStationaryBlockRatio ||
-             !(t.trend_ratio > 1.0 / kStationaryBlockRatio && t.trend_ratio < kStationaryBlockRatio)) {
-    t.reason = "its level falls or rises over the record (a decay)";
-  } else if (!(t.kurtosis >= kMinStationaryKurtosis && t.kurtosis <= kMaxStationaryKurtosis)) {
-    t.reason = t.kurtosis < kMinStationaryKurtosis
-                   ? "its amplitude is that of a sine, not of random response"
-                   : "its amplitude distribution has heavy tails (impacts or bursts)";
-  } else {
-    t.stationary = true;
-  }
+  set_verdict(t);
   return t;
 }
 
@@ -210,32 +258,36 @@ double half_power_crossing(const std::vector<double>& f, const std::vector<doubl
   }
 }
 
-std::optional<SpectralStart> spectral_start(const PowerSpectrum& p, double fs,
-                                            const std::optional<Band>& band) {
+// The start values of every round of the narrowing (the first, of the widest blocks, and each
+// narrower one): a narrow round can take a noise spike of its few-line medians for the peak,
+// so each is a candidate and the fits decide (spectral_estimate).
+std::vector<SpectralStart> spectral_starts(const PowerSpectrum& p, double fs,
+                                           const std::optional<Band>& band) {
   const auto [lo, hi] = search_lines(p, fs, band);
-  if (hi <= lo + 16) return std::nullopt;
+  std::vector<SpectralStart> starts;
+  if (hi <= lo + 16) return starts;
   std::size_t width = std::max<std::size_t>(1, (hi - lo) / kStartBlocks);
-  SpectralStart st;
   std::vector<double> f, s;
   for (int round = 0; round < 4; ++round) {
     block_medians(p, lo, hi, width, f, s);
-    if (s.size() < 8) return std::nullopt;
+    if (s.size() < 8) break;
     const auto peak = static_cast<std::size_t>(std::max_element(s.begin(), s.end()) - s.begin());
     const double floor = *std::min_element(s.begin(), s.end());
     const double f1 = half_power_crossing(f, s, peak, floor, -1);
     const double f2 = half_power_crossing(f, s, peak, floor, +1);
+    SpectralStart st;
     st.natural_frequency_hz = f[peak];
     st.damping_ratio = std::clamp((f2 - f1) / (2.0 * f[peak]), 1e-5, 0.5);
     st.peak_level = s[peak] - floor;
     st.noise_floor = std::max(0.5 * floor, 1e-9 * s[peak]);
+    if (st.peak_level > 0.0) starts.push_back(st);
     const double blocks_in_band = (f2 - f1) / (static_cast<double>(width) * p.resolution_hz);
     if (width == 1 || blocks_in_band >= kMinBlocksInHalfPowerBand) break;
     width = std::max<std::size_t>(
         1, static_cast<std::size_t>(static_cast<double>(width) * blocks_in_band /
                                     (2.0 * kMinBlocksInHalfPowerBand)));
   }
-  if (!(st.peak_level > 0.0)) return std::nullopt;
-  return st;
+  return starts;
 }
 
 // One harmonic line left out of the fit.
@@ -249,6 +301,7 @@ struct SpectralResult {
   std::size_t lo = 0, hi = 0;     ///< fitted lines
   std::vector<HarmonicLine> harmonics;
   std::vector<double> f, psd;     ///< the band's lines (harmonics as 0: left out)
+  std::vector<char> mask;         ///< per periodogram line: 1 where a harmonic was left out
 };
 
 // The band's lines, with masked lines set to 0 (fit_output_spectrum skips them).
@@ -320,26 +373,23 @@ std::vector<HarmonicLine> find_harmonics(const PowerSpectrum& p, const SpectralR
   return found;
 }
 
-Expected<SpectralResult> spectral_estimate(const PowerSpectrum& p, double fs,
-                                           const IdentifyOptions& io) {
-  const auto start = spectral_start(p, fs, io.band);
-  if (!start) {
-    return make_error(ErrorCode::kNotIdentifiable,
-                      "no resonance in the response spectrum (too few lines, or flat)");
-  }
+// The fit from one start: fitted band f_n (1 +- kBandHalfWidths zeta) around the latest fit,
+// harmonic lines left out, refitted until neither the band nor the lines change.
+Expected<SpectralResult> refine_spectral(const PowerSpectrum& p, double fs, const IdentifyOptions& io,
+                                         const SpectralStart& start) {
   PsdFitOptions o;
-  o.natural_frequency_hz = start->natural_frequency_hz;
-  o.damping_ratio = start->damping_ratio;
-  o.peak_level = start->peak_level;
-  o.noise_floor = start->noise_floor;
+  o.natural_frequency_hz = start.natural_frequency_hz;
+  o.damping_ratio = start.damping_ratio;
+  o.peak_level = start.peak_level;
+  o.noise_floor = start.noise_floor;
   o.dof = p.dof;
-  std::vector<char> mask(p.size(), 0);
   SpectralResult r;
+  r.mask.assign(p.size(), 0);
   double fn = o.natural_frequency_hz, zeta = o.damping_ratio;
   for (int round = 0; round < kHarmonicRounds + 1; ++round) {
     const auto [lo, hi] = fit_band(p, fs, fn, zeta, io.band);
     if (hi <= lo + 8) return make_error(ErrorCode::kNotIdentifiable, "the fitted band is empty");
-    band_lines(p, lo, hi, mask, r);
+    band_lines(p, lo, hi, r.mask, r);
     auto fit = fit_best_power(r, o, io);
     if (!fit) return std::unexpected(fit.error());
     r.fit = *fit;
@@ -351,12 +401,66 @@ Expected<SpectralResult> spectral_estimate(const PowerSpectrum& p, double fs,
     o.damping_ratio = zeta;
     o.peak_level = fit->peak_level;
     o.noise_floor = std::max(fit->noise_floor, 1e-6 * fit->peak_level);
-    auto lines = find_harmonics(p, r, mask);
+    auto lines = find_harmonics(p, r, r.mask);
     r.harmonics.insert(r.harmonics.end(), lines.begin(), lines.end());
     if (lines.empty() && !band_moved) break;
   }
-  band_lines(p, r.lo, r.hi, mask, r);
+  band_lines(p, r.lo, r.hi, r.mask, r);
   return r;
+}
+
+// The Whittle deviance sum dof (u - 1 - ln u), u = P / S, of fit `r` over lines lo..hi that
+// no candidate left out: the fits of different starts compared on the same lines.
+double common_deviance(const PowerSpectrum& p, const SpectralResult& r, std::size_t lo, std::size_t hi,
+                       const std::vector<char>& left_out) {
+  const PsdFitResult& q = r.fit;
+  double d = 0.0;
+  for (std::size_t k = lo; k <= hi; ++k) {
+    if (left_out[k] || !(p.psd[k] > 0.0)) continue;
+    const double u = p.psd[k] / output_spectrum(p.frequency_hz(k), q.natural_frequency_hz, q.damping_ratio,
+                                               q.peak_level, q.noise_floor, q.numerator_power);
+    d += p.dof * (u - 1.0 - std::log(u));
+  }
+  return d;
+}
+
+// The spectral estimate: a fit from each start (spectral_starts), the one of least Whittle
+// deviance over the lines of all their bands kept.
+Expected<SpectralResult> spectral_estimate(const PowerSpectrum& p, double fs,
+                                           const IdentifyOptions& io) {
+  const std::vector<SpectralStart> starts = spectral_starts(p, fs, io.band);
+  if (starts.empty()) {
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "no resonance in the response spectrum (too few lines, or flat)");
+  }
+  std::vector<SpectralResult> fits;
+  std::optional<Error> first_error;
+  for (const SpectralStart& st : starts) {
+    auto r = refine_spectral(p, fs, io, st);
+    if (r) {
+      fits.push_back(std::move(*r));
+    } else if (!first_error) {
+      first_error = r.error();
+    }
+  }
+  if (fits.empty()) return std::unexpected(*first_error);
+  std::size_t lo = fits.front().lo, hi = fits.front().hi;
+  std::vector<char> left_out(p.size(), 0);
+  for (const auto& r : fits) {
+    lo = std::min(lo, r.lo);
+    hi = std::max(hi, r.hi);
+    for (std::size_t k = 0; k < left_out.size(); ++k) left_out[k] |= r.mask[k];
+  }
+  std::size_t best = 0;
+  double best_deviance = kInfinity;
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    const double d = common_deviance(p, fits[i], lo, hi, left_out);
+    if (d < best_deviance) {
+      best_deviance = d;
+      best = i;
+    }
+  }
+  return std::move(fits[best]);
 }
 
 // --- Random decrement with a block bootstrap. ---
@@ -438,8 +542,8 @@ Estimate random_decrement_estimate(std::span<const double> x, double fs, double 
   e.natural_frequency_hz = fit->mode.natural_frequency_hz;
   e.damping_ratio = fit->mode.damping_ratio;
   const auto [sf, sz] = bootstrap_std(*s, *fit, ao.bootstrap_replicates);
-  e.natural_frequency_hz_std = sf;
-  e.damping_ratio_std = sz;
+  e.natural_frequency_hz_std = kRdStdWidening * sf;
+  e.damping_ratio_std = kRdStdWidening * sz;
   e.damped_frequency_hz = e.natural_frequency_hz * std::sqrt(std::max(0.0, 1.0 - e.damping_ratio * e.damping_ratio));
   e.numbers = {{"trigger_level", s->level},
                {"trigger_level_std", o.level_std},
@@ -460,7 +564,7 @@ Estimate spectral_estimate_of(const SpectralResult& r, double duration_s) {
   Estimate e;
   e.method = "whittle_psd";
   e.natural_frequency_hz = f.natural_frequency_hz;
-  e.natural_frequency_hz_std = f.natural_frequency_hz_std;
+  e.natural_frequency_hz_std = kWhittleFnStdWidening * f.natural_frequency_hz_std;
   e.damping_ratio = f.damping_ratio;
   e.damping_ratio_std = f.damping_ratio_std;
   e.damped_frequency_hz =
@@ -575,15 +679,6 @@ void keep_curves(Identification& id, const SpectralResult& r) {
   }
 }
 
-ModeEstimate mode_of(const Estimate& e) {
-  ModeEstimate m;
-  m.natural_frequency_hz = e.natural_frequency_hz;
-  m.natural_frequency_hz_std = e.natural_frequency_hz_std;
-  m.damping_ratio = e.damping_ratio;
-  m.damping_ratio_std = e.damping_ratio_std;
-  return m;
-}
-
 Expected<Identification> identify_one_channel(const TimeRecord& rec, std::size_t ch,
                                               const IdentifyOptions& io, const AmbientOptions& ao) {
   const std::vector<double>& x = rec.channels[ch].values;
@@ -616,7 +711,7 @@ Expected<Identification> identify_one_channel(const TimeRecord& rec, std::size_t
   add_harmonic_warnings(id, *sr);
   check_agreement(id);
   id.recommended = id.estimates[recommend(id.estimates)];
-  id.modes.push_back(mode_of(id.recommended));
+  id.modes.push_back(detail::mode_of(id.recommended));
   id.fit.converged = sr->fit.converged;
   id.fit.termination = sr->fit.termination;
   id.fit.iterations = sr->fit.iterations;

@@ -10,7 +10,9 @@
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
 #include "sdofid/pipeline/ambient.hpp"
+#include "sdofid/pipeline/classify.hpp"
 #include "sdofid/pipeline/identify.hpp"
+#include "sdofid/pipeline/identify_multi.hpp"
 #include "sdofid/io/uff.hpp"
 
 namespace sdofid {
@@ -21,14 +23,6 @@ constexpr std::pair<Route, const char*> kRouteNames[] = {
     {Route::kFreeDecay, "free_decay"}, {Route::kFrf, "frf"},         {Route::kSweep, "sweep"},
     {Route::kImpact, "impact"},        {Route::kAmbient, "ambient"},
 };
-
-// Every channel stationary response (classify_stationarity): the ambient route. A record
-// chosen for a sweep (input/output given) or the FRF route never is.
-bool all_stationary(const TimeRecord& rec, std::span<const std::size_t> channels) {
-  return std::all_of(channels.begin(), channels.end(), [&](std::size_t c) {
-    return classify_stationarity(rec.channels[c].values).stationary;
-  });
-}
 
 }  // namespace
 
@@ -45,69 +39,6 @@ std::optional<Route> parse_route(std::string_view name) noexcept {
   }
   return std::nullopt;
 }
-
-namespace {
-
-Expected<Identification> from_uff(const std::filesystem::path& path, const FileOptions& o) {
-  auto blocks = read_uff58(path);
-  if (!blocks) return std::unexpected(blocks.error());
-  const std::size_t nb = blocks->size();
-  std::size_t index = 0;
-  if (o.block) {
-    if (*o.block < 1 || *o.block > nb) {
-      return make_error(ErrorCode::kInvalidArgument,
-                        "--block " + std::to_string(*o.block) + " does not exist: the file has " +
-                            std::to_string(nb) + " dataset-58 block(s)",
-                        path.string());
-    }
-    index = *o.block - 1;
-  } else if (nb > 1) {
-    return make_error(ErrorCode::kInvalidArgument,
-                      "the file has " + std::to_string(nb) + " dataset-58 blocks: choose one with --block 1.." +
-                          std::to_string(nb),
-                      path.string());
-  }
-  const UffFunction& fn = (*blocks)[index];
-  if (fn.function_type == 1) {
-    auto rec = to_time_record(fn, path.string());
-    if (!rec) return std::unexpected(rec.error());
-    const std::size_t only[] = {0};
-    const bool ambient = o.kind ? *o.kind == Route::kAmbient : all_stationary(*rec, only);
-    auto id = ambient ? identify_ambient(*rec, only, o.identify) : identify_free_decay(*rec, 0, o.identify);
-    if (id) id->channel = "block " + std::to_string(index + 1);
-    return id;
-  }
-  auto frf = to_frf_record(fn, path.string());
-  if (!frf) return std::unexpected(frf.error());
-  return identify_frf(*frf, o.identify);
-}
-
-// The ambient route, when forced (--kind ambient) or when the record's channels (the chosen
-// column, or all) are stationary and no sweep or FRF is asked for; nullopt: another route.
-std::optional<Expected<Identification>> route_stationary(const TimeRecord& rec, const FileOptions& o,
-                                                         bool sweep_chosen) {
-  const bool forced = o.kind && *o.kind == Route::kAmbient;
-  if (o.kind && !forced) return std::nullopt;
-  if (!forced && (sweep_chosen || o.frf)) return std::nullopt;
-  std::vector<std::size_t> chosen;
-  if (!o.column.empty()) {
-    auto ch = select_channel(rec, o.column);
-    if (!ch) return std::unexpected(ch.error());
-    chosen.push_back(*ch);
-  } else {
-    for (std::size_t c = 0; c < rec.channels.size(); ++c) chosen.push_back(c);
-  }
-  if (!forced && !all_stationary(rec, chosen)) return std::nullopt;
-  // Chosen from the record: only where the free-decay route finds no decay (a decay that ends
-  // early in a long, noisy record also passes the stationarity test).
-  if (!forced && chosen.size() == 1) {
-    auto decay = identify_free_decay(rec, chosen.front(), o.identify);
-    if (decay || decay.error().code != ErrorCode::kNotIdentifiable) return decay;
-  }
-  return identify_ambient(rec, chosen, o.identify);
-}
-
-}  // namespace
 
 namespace {
 
@@ -135,21 +66,148 @@ Expected<Identification> from_sweep(const TimeRecord& rec, const FileOptions& o,
   return identify_sweep(rec, in, out, o.frf || o.kind == Route::kFrf, o.identify);
 }
 
-// A time record: ambient, free decay or sweep.
+// The route of a time record by its plan (classified, or set by the options).
+Expected<Identification> route_time_record(const TimeRecord& rec, const RecordPlan& plan,
+                                           const IdentifyOptions& options) {
+  switch (plan.kind) {
+    case RecordClass::kFreeDecay:
+      return identify_free_decay(rec, plan.responses.empty() ? 0 : plan.responses.front(), options);
+    case RecordClass::kMultiResponse:
+      return identify_responses(rec, plan, options);
+    case RecordClass::kImpact:
+      return identify_impact(rec, plan, options);
+    case RecordClass::kAmbient:
+      return identify_ambient(rec, plan.responses, options);
+    case RecordClass::kSweep:
+      break;
+  }
+  return identify_sweep(rec, plan.input.value_or(0), plan.responses.empty() ? 1 : plan.responses.front(),
+                        false, options);
+}
+
+// The plan of one chosen response channel (--column): ambient when it is stationary response,
+// else a free decay.
+RecordPlan single_channel_plan(const TimeRecord& rec, std::size_t channel) {
+  RecordPlan plan;
+  plan.responses = {channel};
+  plan.kind = all_stationary(rec, plan.responses) ? RecordClass::kAmbient : RecordClass::kFreeDecay;
+  return plan;
+}
+
+// The responses a forced route without an input analyses: every channel but an input that a
+// name, a unit or its shape states (not the two-channel default's unnamed first column).
+void responses_without_input(RecordPlan& plan) {
+  const bool stated = plan.input && plan.channels[*plan.input].role_source != RoleSource::kDefault;
+  if (!stated) plan.input.reset();
+  plan.responses.clear();
+  for (auto& c : plan.channels) {
+    if (plan.input && c.index == *plan.input) continue;
+    c.role = ChannelRole::kResponse;
+    plan.responses.push_back(c.index);
+  }
+}
+
+// The plan `--kind` (ambient, free_decay, impact) sets: the classification's channels, the
+// route forced; --column keeps that response alone, --input names the impact's force.
+Expected<RecordPlan> forced_plan(const TimeRecord& rec, const FileOptions& o) {
+  RecordPlan plan = classify_record(rec);
+  if (*o.kind == Route::kImpact) {
+    if (!o.input.empty()) {
+      auto c = select_channel(rec, o.input);
+      if (!c) return std::unexpected(c.error());
+      plan.input = *c;
+      plan.channels[*c].role = ChannelRole::kForce;
+    }
+    if (!plan.input) {
+      return make_error(ErrorCode::kInvalidArgument,
+                        "--kind impact needs a force channel: no column is named or shaped as one "
+                        "(choose it with --input)", rec.source);
+    }
+  }
+  responses_without_input(plan);
+  if (!o.column.empty()) {
+    auto c = select_channel(rec, o.column);
+    if (!c) return std::unexpected(c.error());
+    plan.responses = {*c};
+  }
+  switch (*o.kind) {
+    case Route::kAmbient: plan.kind = RecordClass::kAmbient; break;
+    case Route::kImpact: plan.kind = RecordClass::kImpact; break;
+    default:
+      plan.kind = plan.responses.size() == 1 ? RecordClass::kFreeDecay : RecordClass::kMultiResponse;
+  }
+  return plan;
+}
+
+// A route forced by --kind; the result says so (kind_source).
+Expected<Identification> forced_route(const TimeRecord& rec, const FileOptions& o,
+                                      const std::filesystem::path& path) {
+  Expected<Identification> id;
+  if (*o.kind == Route::kSweep || *o.kind == Route::kFrf) {
+    id = from_sweep(rec, o, path);
+  } else {
+    auto plan = forced_plan(rec, o);
+    if (!plan) return std::unexpected(plan.error());
+    id = route_time_record(rec, *plan, o.identify);
+    if (id && rec.channels.size() > 1 && o.column.empty()) id->columns = column_beliefs(*plan);
+  }
+  if (id) id->kind_source = KindSource::kOption;
+  return id;
+}
+
+// A time record: the route --kind forces, else the one its classification (or --column,
+// --input, --output, --frf) chooses.
 Expected<Identification> from_time_record(const TimeRecord& rec, const FileOptions& o,
                                           const std::filesystem::path& path) {
+  if (o.kind) return forced_route(rec, o, path);
   const std::size_t channels = rec.channels.size();
-  const bool sweep_chosen = !o.input.empty() || !o.output.empty() || o.kind == Route::kSweep;
-  if (auto id = route_stationary(rec, o, sweep_chosen)) return std::move(*id);
-  const bool decay_chosen = o.kind == Route::kFreeDecay || o.kind == Route::kImpact;
-  if (decay_chosen || !o.column.empty() || channels == 1 ||
-      (!sweep_chosen && !o.frf && channels > 2)) {
+  const bool sweep_chosen = !o.input.empty() || !o.output.empty();
+  if (!o.column.empty() || (channels == 1 && (sweep_chosen || o.frf))) {
     auto ch = select_channel(rec, o.column);
     if (!ch) return std::unexpected(ch.error());
-    return identify_free_decay(rec, *ch, o.identify);
+    return route_time_record(rec, single_channel_plan(rec, *ch), o.identify);
   }
-  return from_sweep(rec, o, path);
+  if (sweep_chosen || o.frf) return from_sweep(rec, o, path);
+  // What the record is, from its names and signals (issue 21, item 1).
+  const RecordPlan plan = classify_record(rec);
+  Expected<Identification> id = route_time_record(rec, plan, o.identify);
+  // What each column was taken for, where there was a choice (two channels or more).
+  if (id && channels > 1) id->columns = column_beliefs(plan);
+  return id;
 }
+
+Expected<Identification> from_uff(const std::filesystem::path& path, const FileOptions& o) {
+  auto blocks = read_uff58(path);
+  if (!blocks) return std::unexpected(blocks.error());
+  const std::size_t nb = blocks->size();
+  std::size_t index = 0;
+  if (o.block) {
+    if (*o.block < 1 || *o.block > nb) {
+      return make_error(ErrorCode::kInvalidArgument,
+                        "--block " + std::to_string(*o.block) + " does not exist: the file has " +
+                            std::to_string(nb) + " dataset-58 block(s)",
+                        path.string());
+    }
+    index = *o.block - 1;
+  } else if (nb > 1) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "the file has " + std::to_string(nb) + " dataset-58 blocks: choose one with --block 1.." +
+                          std::to_string(nb),
+                      path.string());
+  }
+  const UffFunction& fn = (*blocks)[index];
+  if (fn.function_type == 1) {
+    auto rec = to_time_record(fn, path.string());
+    if (!rec) return std::unexpected(rec.error());
+    auto id = from_time_record(*rec, o, path);
+    if (id) id->channel = "block " + std::to_string(index + 1);
+    return id;
+  }
+  auto frf = to_frf_record(fn, path.string());
+  if (!frf) return std::unexpected(frf.error());
+  return identify_frf(*frf, o.identify);
+}
+
 
 }  // namespace
 

@@ -17,8 +17,14 @@ struct StationarityTest {
   /// rms of the loudest of kStationarityBlocks consecutive blocks over the median block's: a
   /// decay or an impact concentrates its energy in a few blocks.
   double loudest_block_ratio = kNaN;
+  /// (loudest - median block rms) / (1.4826 x median absolute deviation of the block rms): a
+  /// short decay in a long noisy record is an outlier among the blocks.
+  double loudest_block_sigmas = kNaN;
   /// rms of the quietest block over the median block's: a decay ends in noise.
   double quietest_block_ratio = kNaN;
+  /// Kendall's tau of the block rms against the block index: -1 for a decay that rings
+  /// through the record.
+  double block_trend_tau = kNaN;
   /// rms of the last quarter over the first quarter's: a trend.
   double trend_ratio = kNaN;
   /// E[x^4] / E[x^2]^2 of the mean-removed record: 3 for Gaussian response, 1.5 for a sine
@@ -29,6 +35,8 @@ struct StationarityTest {
 
 /// The "no decay here" test: a channel is stationary response when its energy is spread over
 /// the record (every block's rms within a factor kStationaryBlockRatio of the median block's,
+/// the loudest no outlier: within kOutlierRobustSigmas robust std of the median or 20 % of it,
+/// the block rms not falling block after block: Kendall's tau above kFallingTau,
 /// the last quarter's within that factor of the first's) and its amplitude distribution is
 /// Gaussian-like (kurtosis in [kMinStationaryKurtosis, kMaxStationaryKurtosis]). Short records
 /// (fewer than 64 samples a block) are never taken for stationary.
