@@ -8,8 +8,10 @@ set(SDOFID_SOURCES
   src/dsp/median.cpp
   src/dsp/peaks.cpp
   src/dsp/spectrum.cpp
+  src/estimators/backbone.cpp
   src/estimators/half_power.cpp
   src/estimators/log_decrement.cpp
+  src/estimators/noise_model.cpp
   src/fit/ceres_support.cpp
   src/fit/decay_fit.cpp
   src/fit/frf_fit.cpp
@@ -24,10 +26,13 @@ set(SDOFID_SOURCES
   src/output/report.cpp
   src/pipeline/api.cpp
   src/pipeline/batch.cpp
+  src/pipeline/damping_model.cpp
+  src/pipeline/hits.cpp
   src/pipeline/identify_decay.cpp
   src/pipeline/identify_file.cpp
   src/pipeline/identify_frf.cpp
-  src/pipeline/identify_sweep.cpp)
+  src/pipeline/identify_sweep.cpp
+  src/pipeline/qualify.cpp)
 list(TRANSFORM SDOFID_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(SDOFID_PRIVATE_HEADERS
   src/dsp/fft.hpp
@@ -35,7 +40,9 @@ set(SDOFID_PRIVATE_HEADERS
   src/fit/ceres_support.hpp
   src/fit/fit_quality.hpp
   src/io/file_kind.hpp
-  src/output/format.hpp)
+  src/output/format.hpp
+  src/pipeline/damping_model.hpp
+  src/pipeline/qualify_decay.hpp)
 list(TRANSFORM SDOFID_PRIVATE_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 # The public C++ headers (installed under include/sdofid/<stage>/); sdofid/sdofid.hpp forwards
 # every one of them.
@@ -45,8 +52,10 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/core/record.hpp
   sdofid/dsp/peaks.hpp
   sdofid/dsp/spectrum.hpp
+  sdofid/estimators/backbone.hpp
   sdofid/estimators/half_power.hpp
   sdofid/estimators/log_decrement.hpp
+  sdofid/estimators/noise_model.hpp
   sdofid/fit/decay_fit.hpp
   sdofid/fit/frf_fit.hpp
   sdofid/fit/sweep.hpp
@@ -60,7 +69,9 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/output/report.hpp
   sdofid/pipeline/api.hpp
   sdofid/pipeline/batch.hpp
-  sdofid/pipeline/identify.hpp)
+  sdofid/pipeline/hits.hpp
+  sdofid/pipeline/identify.hpp
+  sdofid/pipeline/qualify.hpp)
 set(SDOFID_HEADERS ${SDOFID_PUBLIC_HEADERS})
 list(TRANSFORM SDOFID_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/include/)
 set(SDOFID_C_HEADER ${CMAKE_CURRENT_SOURCE_DIR}/include/sdofid.h)

@@ -313,7 +313,21 @@ PYBIND11_MODULE(sdofid, m) {
       .def_readonly("source", &Id::source)
       .def_readonly("channel", &Id::channel)
       .def_readonly("model", &Id::model)
-      .def_readonly("warnings", &Id::warnings)
+      .def_property_readonly(
+          "warnings", [](const Id& id) { return sdofid::displayed_warnings(id); },
+          "the warnings, the reasons of a suspect status last")
+      .def_property_readonly(
+          "status", [](const Id& id) { return std::string(sdofid::status_name(id.status)); },
+          "'ok' or 'suspect' (numbers given, the warnings say why; the CLI exits 6)")
+      .def_property_readonly(
+          "suspect_reasons",
+          [](const Id& id) {
+            std::vector<std::string> codes;
+            for (const sdofid::Suspicion s : id.suspicions)
+              codes.emplace_back(sdofid::suspicion_code(s));
+            return codes;
+          },
+          "why the result is suspect: codes such as 'damping_at_bound'")
       .def_readonly("report", &Id::report)
       .def_readonly("sample_rate_hz", &Id::sample_rate_hz)
       .def_readonly("samples", &Id::samples)

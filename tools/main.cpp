@@ -119,6 +119,13 @@ int main(int argc, char** argv) try {
   app.add_option("--input", fo.input, "sweep: the input column (default: first after time)");
   app.add_option("--output", fo.output, "sweep: the output column (default: the next one)");
   app.add_option("--block", block, "UFF: the 1-based dataset-58 block")->check(CLI::PositiveNumber);
+  std::string window;
+  std::optional<std::size_t> hit;
+  app.add_option("--window", window, "time records: analyse only START:END s of the record");
+  app.add_option("--hit", hit,
+                 "records with several decays (hits): identify only the 1-based hit N "
+                 "(default: every hit, pooled)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--max-iterations", fo.identify.max_iterations, "iteration limit of the fits")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -140,7 +147,8 @@ int main(int argc, char** argv) try {
       "Several records print one line each (file, kind, f_n +- std, zeta +- std, R^2, status).\n"
       "Exit codes: 0 every record identified; 1 internal error; 2 bad command line; 3 a record\n"
       "or an output cannot be read or written; 4 malformed record; 5 no identifiable\n"
-      "oscillator. With several records: the largest code among the failed records.");
+      "oscillator; 6 identified but suspect (numbers printed, the warnings say why). With\n"
+      "several records: the largest code among the records.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -153,6 +161,13 @@ int main(int argc, char** argv) try {
     if (!fo.identify.band)
       return usage_error("--band wants F1:F2 in Hz with 0 <= F1 < F2, got '" + band + "'");
   }
+  if (!window.empty()) {
+    const auto w = parse_band(window);
+    if (!w) return usage_error("--window wants START:END in s with 0 <= START < END, got '" +
+                               window + "'");
+    fo.identify.window_s = std::pair{w->low_hz, w->high_hz};
+  }
+  fo.identify.hit = hit;
   const auto m = sdofid::parse_frf_model(model);
   if (!m) return usage_error("unknown --model '" + model + "' (see sdof-id --help)");
   fo.identify.model = *m;
@@ -224,10 +239,17 @@ int main(int argc, char** argv) try {
       if (err.file.empty()) err.file = item.path.string();
       std::cerr << "sdof-id: error: " << err.to_string() << "\n";
       if (json) std::cout << sdofid::error_to_json(err, -1) << "\n";
-    } else if (json) {
-      std::cout << sdofid::to_json(*item.result, 2) << "\n";
     } else {
-      std::cout << sdofid::format_report(*item.result);
+      if (json) {
+        std::cout << sdofid::to_json(*item.result, 2) << "\n";
+      } else {
+        std::cout << sdofid::format_report(*item.result);
+      }
+      if (item.result->status == sdofid::Status::kSuspect) {
+        std::cerr << "sdof-id: suspect result (exit code 6), the numbers are printed:\n";
+        for (const sdofid::Suspicion s : item.result->suspicions)
+          std::cerr << "  " << sdofid::suspicion_text(s) << "\n";
+      }
     }
   } else if (json) {
     for (const auto& item : items) std::cout << sdofid::batch_json_line(item) << "\n";
@@ -239,10 +261,14 @@ int main(int argc, char** argv) try {
   }
   std::cout.flush();
   if (batch && worst != 0) {
-    std::size_t failed = 0;
-    for (const auto& item : items) failed += item.result ? 0 : 1;
-    std::cerr << "sdof-id: " << failed << " of " << items.size() << " records failed (exit code "
-              << worst << ")\n";
+    std::size_t failed = 0, suspect = 0;
+    for (const auto& item : items) {
+      failed += item.result ? 0 : 1;
+      suspect += item.result && item.result->status == sdofid::Status::kSuspect ? 1 : 0;
+    }
+    std::cerr << "sdof-id: " << failed << " of " << items.size() << " records failed";
+    if (suspect > 0) std::cerr << ", " << suspect << " suspect";
+    std::cerr << " (exit code " << worst << ")\n";
   }
 
   // Outputs, each written whole or not at all.

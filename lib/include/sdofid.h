@@ -36,7 +36,7 @@ extern "C" {
 #endif
 
 /* Layout version of sdofid_options and sdofid_result; compare with sdofid_abi_version(). */
-#define SDOFID_ABI_VERSION 1
+#define SDOFID_ABI_VERSION 2 /* 2: sdofid_result.status */
 
 /* Return codes (the sdof-id exit codes). */
 #define SDOFID_OK 0
@@ -45,6 +45,13 @@ extern "C" {
 #define SDOFID_ERROR_IO 3               /* the file cannot be read */
 #define SDOFID_ERROR_MALFORMED_INPUT 4  /* the data are not a valid record */
 #define SDOFID_ERROR_NOT_IDENTIFIABLE 5 /* valid record, no identifiable oscillator in it */
+/* Identified, but suspect: the result IS filled in, sdofid_result.status is
+ * SDOFID_STATUS_SUSPECT and the JSON's "warnings" / "suspect_reasons" say why. */
+#define SDOFID_SUSPECT 6
+
+/* sdofid_result.status */
+#define SDOFID_STATUS_OK 0
+#define SDOFID_STATUS_SUSPECT 1
 
 /* FRF shapes (sdofid_options.model), THEORY.md section 4. */
 #define SDOFID_MODEL_RECEPTANCE 0
@@ -116,6 +123,7 @@ typedef struct sdofid_result {
   double method;    /* SDOFID_METHOD_* of the recommended estimate */
   double estimates; /* number of estimators that ran (each one is in the JSON) */
   double warnings;  /* number of warnings (their text is in the JSON) */
+  double status;    /* SDOFID_STATUS_OK or SDOFID_STATUS_SUSPECT (then the call returns 6) */
 } sdofid_result;
 
 /* The library version ("0.1.0") and SDOFID_ABI_VERSION of the library loaded. */

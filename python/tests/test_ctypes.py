@@ -25,7 +25,7 @@ RESULT_FIELDS = (
     "natural_frequency_hz natural_frequency_hz_std damping_ratio damping_ratio_std "
     "damped_frequency_hz converged valid r_squared nrmse residual_rms iterations window_start_s "
     "window_end_s band_low_hz band_high_hz sample_rate_hz samples samples_used stiffness_n_per_m "
-    "damping_n_s_per_m critical_damping_n_s_per_m kind method estimates warnings").split()
+    "damping_n_s_per_m critical_damping_n_s_per_m kind method estimates warnings status").split()
 
 
 class Result(ctypes.Structure):  # sdofid_result: 25 doubles
@@ -58,7 +58,7 @@ class CtypesTest(unittest.TestCase):
         return rc, r
 
     def test_decay(self):
-        self.assertEqual(self.lib.sdofid_abi_version(), 1)
+        self.assertEqual(self.lib.sdofid_abi_version(), 2)
         self.assertTrue(self.lib.sdofid_version().decode())
         fs, fn, zeta = 500.0, 9.0, 0.03
         t = np.arange(1500) / fs
@@ -72,6 +72,7 @@ class CtypesTest(unittest.TestCase):
         self.assertAlmostEqual(r.natural_frequency_hz, fn, delta=0.01)
         self.assertAlmostEqual(r.damping_ratio, zeta, delta=0.001)
         self.assertEqual(r.kind, 1.0)  # SDOFID_KIND_FREE_DECAY
+        self.assertEqual(r.status, 0.0)  # SDOFID_STATUS_OK
         self.assertEqual(self.lib.sdofid_method_name(int(r.method)).decode(), "time_fit")
         self.assertEqual(r.samples, x.size)
         k = 2.0 * (2 * math.pi * r.natural_frequency_hz) ** 2

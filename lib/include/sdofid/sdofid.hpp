@@ -8,8 +8,10 @@
 #include "sdofid/core/record.hpp"
 #include "sdofid/dsp/peaks.hpp"
 #include "sdofid/dsp/spectrum.hpp"
+#include "sdofid/estimators/backbone.hpp"
 #include "sdofid/estimators/half_power.hpp"
 #include "sdofid/estimators/log_decrement.hpp"
+#include "sdofid/estimators/noise_model.hpp"
 #include "sdofid/fit/decay_fit.hpp"
 #include "sdofid/fit/frf_fit.hpp"
 #include "sdofid/fit/sweep.hpp"
@@ -23,7 +25,9 @@
 #include "sdofid/output/report.hpp"
 #include "sdofid/pipeline/api.hpp"
 #include "sdofid/pipeline/batch.hpp"
+#include "sdofid/pipeline/hits.hpp"
 #include "sdofid/pipeline/identify.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 
 namespace sdofid {
 inline constexpr std::string_view kVersion = "0.1.0";

@@ -33,7 +33,7 @@ using sdofid::Identification;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // reset() treats the result as an array of doubles, and FFIs map it as one.
-static_assert(sizeof(sdofid_result) == 25 * sizeof(double), "sdofid_result is 25 doubles");
+static_assert(sizeof(sdofid_result) == 26 * sizeof(double), "sdofid_result is 26 doubles");
 static_assert(sizeof(sdofid_options) == 4 * sizeof(double) + 6 * sizeof(int32_t));
 
 // The last call's message and JSON, per thread.
@@ -71,7 +71,7 @@ void reset(sdofid_result* out) {
   double* d = reinterpret_cast<double*>(out);
   std::fill(d, d + sizeof(sdofid_result) / sizeof(double), kNaN);
   out->kind = out->method = out->estimates = out->warnings = 0.0;
-  out->converged = out->valid = 0.0;
+  out->converged = out->valid = out->status = 0.0;
 }
 
 void fill(const Identification& id, sdofid_result* out) {
@@ -100,7 +100,8 @@ void fill(const Identification& id, sdofid_result* out) {
   out->kind = kind_code(id.kind);
   out->method = method_code(r.method);
   out->estimates = static_cast<double>(id.estimates.size());
-  out->warnings = static_cast<double>(id.warnings.size());
+  out->warnings = static_cast<double>(sdofid::displayed_warnings(id).size());
+  out->status = id.status == sdofid::Status::kSuspect ? SDOFID_STATUS_SUSPECT : SDOFID_STATUS_OK;
 }
 
 int fail(sdofid::Error error) {
@@ -124,7 +125,7 @@ int finish(const Expected<Identification>& id, sdofid_result* out) {
   l.error.clear();
   l.json = sdofid::to_json(*id, -1);
   fill(*id, out);
-  return SDOFID_OK;
+  return id->status == sdofid::Status::kSuspect ? SDOFID_SUSPECT : SDOFID_OK;
 }
 
 // sdofid_options -> IdentifyOptions; an error message when a field is out of range.

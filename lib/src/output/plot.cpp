@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "sdofid/model/oscillator.hpp"
+#include "sdofid/output/report.hpp"
 
 namespace sdofid {
 namespace {
@@ -1052,7 +1053,7 @@ std::string plot_svg(const Identification& id, const PlotExtras& ex, const PlotO
   std::vector<std::string> warn;
   const auto columns =
       static_cast<std::size_t>(std::max(40.0, (std::max(opt.width_px, 400) - 32) / 6.3));
-  for (const std::string& w : id.warnings)
+  for (const std::string& w : displayed_warnings(id))
     for (const std::string& l : wrap("warning: " + w, columns)) warn.push_back(l);
   const double header = 70 + 15.0 * static_cast<double>(warn.size());
   const double H = header + RH * static_cast<double>(rows.size()) + 10;

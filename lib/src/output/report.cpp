@@ -5,8 +5,23 @@
 #include <nlohmann/json.hpp>
 
 #include "output/format.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 
 namespace sdofid {
+
+std::string_view status_name(Status s) noexcept {
+  return s == Status::kSuspect ? "suspect" : "ok";
+}
+
+std::string_view damping_model_name(DampingModel m) noexcept {
+  switch (m) {
+    case DampingModel::kViscous: return "viscous";
+    case DampingModel::kCoulomb: return "coulomb";
+    case DampingModel::kAmplitudeDependent: return "amplitude_dependent";
+  }
+  return "viscous";
+}
+
 namespace {
 
 using nlohmann::ordered_json;
@@ -32,6 +47,39 @@ ordered_json estimate_json(const Estimate& e) {
   return j;
 }
 
+ordered_json mode_json(const ModeEstimate& m) {
+  ordered_json j;
+  j["natural_frequency_hz"] = num(m.natural_frequency_hz);
+  j["natural_frequency_hz_std"] = num(m.natural_frequency_hz_std);
+  j["damping_ratio"] = num(m.damping_ratio);
+  j["damping_ratio_std"] = num(m.damping_ratio_std);
+  return j;
+}
+
+ordered_json hits_json(const std::vector<HitResult>& hits) {
+  ordered_json a = ordered_json::array();
+  for (const HitResult& h : hits) {
+    ordered_json j;
+    j["start_s"] = num(h.start_s);
+    j["end_s"] = num(h.end_s);
+    j.update(mode_json(h.estimate));
+    j["status"] = status_name(h.status);
+    a.push_back(std::move(j));
+  }
+  return a;
+}
+
+ordered_json backbone_json(const std::vector<BackbonePoint>& points) {
+  ordered_json a = ordered_json::array();
+  for (const BackbonePoint& p : points) {
+    ordered_json j;
+    j["amplitude"] = num(p.amplitude);
+    j.update(mode_json(p.estimate));
+    a.push_back(std::move(j));
+  }
+  return a;
+}
+
 std::string dump(const ordered_json& j, int indent) {
   return j.dump(indent < 0 ? -1 : indent, ' ', false, ordered_json::error_handler_t::replace);
 }
@@ -45,11 +93,22 @@ std::string pad(std::string s, std::size_t w, bool right = false) {
 
 }  // namespace
 
+
+std::vector<std::string> displayed_warnings(const Identification& id) {
+  std::vector<std::string> out = id.warnings;
+  for (const Suspicion s : id.suspicions) out.emplace_back(suspicion_text(s));
+  return out;
+}
+
 std::string to_json(const Identification& id, int indent) {
   const Estimate& r = id.recommended;
   ordered_json j;
   if (!id.source.empty()) j["file"] = id.source;
   j["kind"] = id.kind;
+  j["status"] = status_name(id.status);
+  ordered_json reasons = ordered_json::array();
+  for (const Suspicion s : id.suspicions) reasons.push_back(suspicion_code(s));
+  j["suspect_reasons"] = std::move(reasons);
   if (!id.channel.empty()) j["channel"] = id.channel;
   j["method"] = r.method;
   j["natural_frequency_hz"] = num(r.natural_frequency_hz);
@@ -82,7 +141,10 @@ std::string to_json(const Identification& id, int indent) {
     j["damping_n_s_per_m"] = num(id.physical->damping_n_s_per_m);
     j["critical_damping_n_s_per_m"] = num(id.physical->critical_damping_n_s_per_m);
   }
-  j["warnings"] = id.warnings;
+  if (id.kind == "free_decay") j["damping_model"] = damping_model_name(id.damping_model);
+  if (!id.hits.empty()) j["hits"] = hits_json(id.hits);
+  if (!id.backbone.empty()) j["backbone"] = backbone_json(id.backbone);
+  j["warnings"] = displayed_warnings(id);
   return dump(j, indent);
 }
 
@@ -113,7 +175,11 @@ std::string format_report(const Identification& id) {
            fmt("%g", *id.mass_kg) + " kg)\n";
     out += "  damping coeff.     c    = " + fmt("%.6g", id.physical->damping_n_s_per_m) + " N s/m\n";
   }
-  out += "  recommended: " + r.method + "\n\n";
+  out += "  recommended: " + r.method + "\n";
+  out += "  status: " + std::string(id.status == Status::kSuspect
+                                        ? "SUSPECT (the warnings say why; exit code 6)"
+                                        : "ok") +
+         "\n\n";
 
   const std::size_t wm = 26, wn = 26;
   out += "  " + pad("method", wm) + pad("f_n [Hz]", wn) + pad("zeta", wn) + "f_d [Hz]\n";
@@ -139,7 +205,7 @@ std::string format_report(const Identification& id) {
   }
   if (id.band) out += ", band " + fmt("%g", id.band->low_hz) + " .. " + fmt("%g", id.band->high_hz) + " Hz";
   out += "\n";
-  for (const auto& w : id.warnings) out += "  warning: " + w + "\n";
+  for (const auto& w : displayed_warnings(id)) out += "  warning: " + w + "\n";
   return out;
 }
 

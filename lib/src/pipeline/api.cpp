@@ -13,6 +13,7 @@
 
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
+#include "sdofid/pipeline/hits.hpp"
 
 namespace sdofid {
 namespace {
@@ -123,7 +124,7 @@ Expected<TimeRecord> stamped_record(std::span<const double> time_s,
 
 Expected<Identification> decay(Expected<TimeRecord> rec, const DecayDataOptions& o) {
   if (!rec) return std::unexpected(std::move(rec.error()));
-  return identify_free_decay(*rec, 0, o.identify);
+  return identify_decay_record(*rec, 0, o.identify);
 }
 
 Expected<Identification> frf(std::span<const double> f, std::span<const double> re,

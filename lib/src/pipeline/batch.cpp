@@ -261,9 +261,12 @@ Expected<std::vector<std::filesystem::path>> list_records(const std::filesystem:
 
 int batch_exit_code(std::span<const BatchItem> items) {
   int worst = 0;
-  for (const BatchItem& it : items)
+  for (const BatchItem& it : items) {
     if (!it.result)
       worst = std::max(worst, static_cast<int>(exit_code_for(it.result.error().code)));
+    else if (it.result->status == Status::kSuspect)
+      worst = std::max(worst, static_cast<int>(ExitCode::kSuspect));
+  }
   return worst;
 }
 
@@ -289,10 +292,10 @@ std::string format_batch_line(const BatchItem& item, std::size_t file_width) {
   line += pad(id.kind, kKindWidth) +
           pad(pm("%.6g", r.natural_frequency_hz, r.natural_frequency_hz_std), kNumberWidth) +
           pad(pm("%.5g", r.damping_ratio, r.damping_ratio_std), kNumberWidth) +
-          pad(fmt("%.6f", id.fit.r_squared), kR2Width) + "ok";
-  if (!id.warnings.empty())
-    line += " (" + std::to_string(id.warnings.size()) + " warning" +
-            (id.warnings.size() > 1 ? "s" : "") + ")";
+          pad(fmt("%.6f", id.fit.r_squared), kR2Width) + std::string(status_name(id.status));
+  const std::size_t warnings = displayed_warnings(id).size();
+  if (warnings > 0)
+    line += " (" + std::to_string(warnings) + " warning" + (warnings > 1 ? "s" : "") + ")";
   return line;
 }
 
@@ -313,7 +316,7 @@ std::string summary_csv(std::span<const BatchItem> items) {
       out += csv_field(id.kind) + "," + csv_number(r.natural_frequency_hz) + "," +
              csv_number(r.natural_frequency_hz_std) + "," + csv_number(r.damping_ratio) + "," +
              csv_number(r.damping_ratio_std) + "," + csv_field(r.method) + "," +
-             csv_number(id.fit.r_squared) + ",ok,\n";
+             csv_number(id.fit.r_squared) + "," + std::string(status_name(id.status)) + ",\n";
     } else {
       out += ",,,,,,,error," + csv_field(item_error(it).to_string()) + "\n";
     }
@@ -359,9 +362,11 @@ std::string html_report(std::span<const BatchItem> items, std::string_view title
            fmt("%.2g", r.natural_frequency_hz_std) + "</td><td class=\"num\">" +
            fmt("%.5g", r.damping_ratio) + "</td><td class=\"num\">" +
            fmt("%.2g", r.damping_ratio_std) + "</td><td>" + xml_escape(r.method) +
-           "</td><td class=\"num\">" + fmt("%.6f", id.fit.r_squared) + "</td><td>ok" +
-           (id.warnings.empty() ? std::string()
-                                : ", " + std::to_string(id.warnings.size()) + " warning(s)") +
+           "</td><td class=\"num\">" + fmt("%.6f", id.fit.r_squared) + "</td><td>" +
+           std::string(status_name(id.status)) +
+           (displayed_warnings(id).empty()
+                ? std::string()
+                : ", " + std::to_string(displayed_warnings(id).size()) + " warning(s)") +
            "</td></tr>\n";
     } else {
       const Error e = item_error(it);

@@ -10,6 +10,9 @@
 #include <string>
 
 #include "fit/fit_quality.hpp"
+#include "pipeline/damping_model.hpp"
+#include "pipeline/qualify_decay.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 #include "dsp/median.hpp"
 #include "sdofid/fit/decay_fit.hpp"
 #include "sdofid/pipeline/identify.hpp"
@@ -713,10 +716,14 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   if (decay_ratio > 0.95) {
     id.warnings.push_back("the oscillation hardly decays in the analysed window (to " +
                           fmt("%.1f", 100 * decay_ratio) + " %): the damping estimate is weak");
+    add_suspicion(id, Suspicion::kNotADecay);
   }
 
   // 10. (started in section 8)
-  if (drift_message) id.warnings.push_back(std::move(*drift_message));
+  if (drift_message) {
+    id.warnings.push_back(std::move(*drift_message));
+    add_suspicion(id, Suspicion::kNonlinear);
+  }
 
   // 11. Estimates.
   Estimate fit_est = estimate_from_fit(f);
@@ -831,6 +838,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
                               " at amplitude " + fmt("%.3g", ld->table_amplitude.front()) + ", " +
                               fmt("%.3g", z2) + " at " + fmt("%.3g", ld->table_amplitude[last - 1]) +
                               " (not linear viscous damping)");
+        add_suspicion(id, Suspicion::kNonlinear);
       }
     }
   }
@@ -849,6 +857,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   if (harmonic > 0.0) {
     id.warnings.push_back("the spectrum shows a harmonic at " + fmt("%.0f", harmonic) +
                           " x f_d: the oscillator is not quite linear");
+    add_suspicion(id, Suspicion::kNonlinear);
   }
   if (!extra.empty()) {
     id.warnings.push_back(std::to_string(extra.size()) +
@@ -867,6 +876,8 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
               " Hz, zeta = " + fmt("%.5g", f.mode.damping_ratio) + " (time-domain fit over " +
               fmt("%.4g", tw.front()) + " .. " + fmt("%.4g", tw.back()) + " s, R^2 = " +
               fmt("%.4f", f.r_squared) + ")";
+  if (ld && oscillating) detail::classify_damping(id, *ld);  // pipeline/damping_model.cpp
+  detail::qualify_decay(id, f, tw, xw);  // noise model, status rules (pipeline/qualify.cpp)
   return id;
 }
 

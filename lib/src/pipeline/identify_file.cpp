@@ -4,6 +4,7 @@
 #include "io/file_kind.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
+#include "sdofid/pipeline/hits.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/io/uff.hpp"
 
@@ -33,7 +34,7 @@ Expected<Identification> from_uff(const std::filesystem::path& path, const FileO
   if (fn.function_type == 1) {
     auto rec = to_time_record(fn, path.string());
     if (!rec) return std::unexpected(rec.error());
-    auto id = identify_free_decay(*rec, 0, o.identify);
+    auto id = identify_decay_record(*rec, 0, o.identify);
     if (id) id->channel = "block " + std::to_string(index + 1);
     return id;
   }
@@ -71,7 +72,7 @@ Expected<Identification> identify_file(const std::filesystem::path& path, const 
   if (!o.column.empty() || channels == 1 || (!sweep_chosen && !o.frf && channels > 2)) {
     auto ch = select_channel(*rec, o.column);
     if (!ch) return std::unexpected(ch.error());
-    return identify_free_decay(*rec, *ch, o.identify);
+    return identify_decay_record(*rec, *ch, o.identify);
   }
   // Input/output record: input defaults to the first channel, output to the next.
   std::size_t in = 0, out = 1;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "fit/fit_quality.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 #include "dsp/median.hpp"
 #include "sdofid/fit/frf_fit.hpp"
 #include "sdofid/estimators/half_power.hpp"
@@ -721,7 +722,18 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
 
 }  // namespace
 
+namespace {
+Expected<Identification> identify_frf_bands(const FrfRecord& frf, const IdentifyOptions& options);
+}  // namespace
+
 Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOptions& options) {
+  auto id = identify_frf_bands(frf, options);
+  if (id) qualify(*id);  // the status rules (pipeline/qualify.cpp)
+  return id;
+}
+
+namespace {
+Expected<Identification> identify_frf_bands(const FrfRecord& frf, const IdentifyOptions& options) {
   bool band_suspect = false;
   auto id = identify_frf_in(frf, options, AutoBand::kHighestLine, band_suspect);
   if (options.band || !band_suspect) return id;
@@ -744,5 +756,6 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
   }
   return id;
 }
+}  // namespace
 
 }  // namespace sdofid

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "sdofid/pipeline/identify.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 #include "sdofid/dsp/spectrum.hpp"
 #include "sdofid/fit/sweep.hpp"
 
@@ -406,7 +407,9 @@ Expected<Identification> identify_sweep(const TimeRecord& record, std::size_t in
                                         std::size_t output, bool frequency_domain,
                                         const IdentifyOptions& options) {
   try {
-    return identify_sweep_impl(record, input, output, frequency_domain, options);
+    auto id = identify_sweep_impl(record, input, output, frequency_domain, options);
+    if (id) qualify(*id);  // the status rules (pipeline/qualify.cpp)
+    return id;
   } catch (const std::exception& e) {
     return make_error(ErrorCode::kInternal, std::string("identify_sweep failed: ") + e.what(),
                       record.source);

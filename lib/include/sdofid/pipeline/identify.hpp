@@ -70,6 +70,23 @@ struct Curves {
 /// numbers are printed, `warnings` say why they may be wrong, and the CLI exits 6.
 enum class Status { kOk, kSuspect };
 
+/// Why a result is suspect (Status::kSuspect): each reason is a typed warning, its display text
+/// is given at the edges (report, JSON: suspicion_text in sdofid/pipeline/qualify.hpp).
+enum class Suspicion {
+  kDampingAtBound,       ///< zeta at a bound of its search (about 0, or the box edge)
+  kFrequencyAtBound,     ///< f_n at or beyond the edge of the analysed band
+  kStdZero,              ///< a standard error is zero
+  kStdNotFinite,         ///< a standard error is NaN (no covariance)
+  kStdBelowCrlb,         ///< a standard error below the Cramer-Rao bound of the record
+  kNotConverged,         ///< the recommended fit did not converge
+  kResidualStructure,    ///< the residuals hold structure the model and noise model do not
+  kEstimatorsDisagree,   ///< independent estimators disagree beyond their combined errors
+  kNonlinear,            ///< a nonlinearity test fired (harmonics, amplitude-dependent f or zeta)
+  kNotADecay,            ///< the record is not the free decay the route assumed
+  kNoResonanceInBand,    ///< an FRF band without a resolved resonance peak
+  kHitsDisagree,         ///< the decays of a multi-hit record disagree (chi^2 test)
+};
+
 /// What a channel of a record is taken to be.
 enum class ChannelRole { kResponse, kForce, kBase };
 
@@ -132,7 +149,8 @@ struct Identification {
   std::string model;             ///< FRF shape fitted ("receptance", ...), empty for decays
   std::optional<double> mass_kg;
   std::optional<PhysicalParameters> physical;  ///< with a known mass (THEORY.md section 1)
-  Status status = Status::kOk;
+  Status status = Status::kOk;  ///< kSuspect exactly when `suspicions` is not empty
+  std::vector<Suspicion> suspicions;     ///< why the result is suspect, each reason once
   std::vector<ModeEstimate> modes;       ///< every mode, sorted by frequency (one at least)
   std::vector<ChannelResult> channels;   ///< several responses or FRFs: each channel's own
   std::vector<HitResult> hits;           ///< several decays: each one's own
@@ -157,6 +175,11 @@ struct IdentifyOptions {
   int max_iterations = 100;
   /// Keep Curves in the result (for plots).
   bool keep_curves = false;
+  /// Time records: analyse only [first, second] s of the record (`--window START:END`).
+  std::optional<std::pair<double, double>> window_s;
+  /// Records with several decays (hits): identify only the 1-based hit N (`--hit N`);
+  /// unset: every hit, pooled (identify_decay_record, sdofid/pipeline/hits.hpp).
+  std::optional<std::size_t> hit;
 };
 
 /// Free decay of `record.channels[channel]` (THEORY.md sections 2-3). Without oscillation the
