@@ -183,7 +183,7 @@ void check_crlb(Identification& id, const DecayFitResult& f, double fs, std::siz
 
 }  // namespace
 
-void qualify_decay(Identification& id, const DecayFitResult& f, std::span<const double> t,
+void assess_decay(Identification& id, const DecayFitResult& f, std::span<const double> t,
                    std::span<const double> x) {
   std::vector<double> res = evaluate_free_decay(f, t);
   for (std::size_t i = 0; i < res.size(); ++i) res[i] = x[i] - res[i];
@@ -202,6 +202,11 @@ void qualify_decay(Identification& id, const DecayFitResult& f, std::span<const 
     e->numbers.emplace_back("noise_ar1", noise.coefficients.empty() ? 0.0 : noise.coefficients[0]);
     e->numbers.emplace_back("noise_spectrum_ratio", ratio);
   }
+  // The oscillation hardly decays: its envelope keeps over 95 % of itself over the window (the
+  // route's own warning, identify_decay.cpp: kHardlyDecays): no free decay, or not much of one.
+  const double decay_ratio = std::exp(-f.mode.damping_ratio * kTwoPi * f.mode.natural_frequency_hz *
+                                      (t.back() - t.front()));
+  if (decay_ratio > 0.95) add_suspicion(id, Suspicion::kNotADecay);
   check_variance_change(id, res, x, noise.variance_inflation);
   check_crlb(id, f, fs, t.size(), ratio);
   qualify(id);

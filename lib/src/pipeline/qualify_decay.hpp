@@ -20,7 +20,7 @@ namespace sdofid::detail {
 ///    the decay (a forced start, a nonlinearity) or a new event;
 /// 3. a standard error under kCrlbFraction of the Cramer-Rao bound of the record (crlb.hpp);
 /// then qualify(id).
-void qualify_decay(Identification& id, const DecayFitResult& f, std::span<const double> t,
+void assess_decay(Identification& id, const DecayFitResult& f, std::span<const double> t,
                    std::span<const double> x);
 
 }  // namespace sdofid::detail
