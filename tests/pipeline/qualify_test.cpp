@@ -95,7 +95,8 @@ TEST(Qualify, ColouredNoiseWidensTheStd) {
   double ratio = 0.0;
   for (const auto& [name, v] : id->recommended.numbers)
     if (name == "noise_spectrum_ratio") ratio = v;
-  EXPECT_GT(ratio, 2.0);
+  // (1 - phi^2) / (1 - 2 phi cos w + phi^2) at w = 2 pi 20 / 400: 1.94
+  EXPECT_NEAR(ratio, 1.94, 0.3);
   EXPECT_LT(std::abs(id->recommended.damping_ratio - 0.03), 3.0 * id->recommended.damping_ratio_std);
   EXPECT_LT(std::abs(id->recommended.natural_frequency_hz - 20.0),
             3.0 * id->recommended.natural_frequency_hz_std);

@@ -102,8 +102,9 @@ EnvelopeFit fit_envelope(std::span<const double> time_s, std::span<const double>
   out.rss_exponential = envelope_rss(t, a, a_exp, false);
   double b = 0, c = 0;
   out.rss_mixed = envelope_rss(t, a, a_mix, true, &b, &c);
+  // a = B e^{-alpha t} - C solves da/dt = -alpha a - alpha C: the friction rate is alpha C.
   out.alpha_per_s = a_mix;
-  out.coulomb_per_s = c;
+  out.coulomb_per_s = a_mix * c;
   const double dof = static_cast<double>(m) - 3.0;
   const double s2 = out.rss_mixed / dof;
   out.f_ratio = (out.rss_exponential - out.rss_mixed) / std::max(s2, 1e-300);
@@ -119,7 +120,9 @@ EnvelopeFit fit_envelope(std::span<const double> time_s, std::span<const double>
   const Eigen::FullPivLU<Eigen::Matrix3d> lu(info);
   if (lu.isInvertible()) {
     const Eigen::Matrix3d cov = lu.inverse() * s2;
-    out.coulomb_per_s_std = std::sqrt(std::max(0.0, cov(1, 1)));
+    // Delta method for alpha C.
+    const double var = c * c * cov(2, 2) + a_mix * a_mix * cov(1, 1) + 2.0 * a_mix * c * cov(1, 2);
+    out.coulomb_per_s_std = std::sqrt(std::max(0.0, var));
     out.alpha_per_s_std = std::sqrt(std::max(0.0, cov(2, 2)));
   }
   out.valid = std::isfinite(out.f_ratio);

@@ -183,6 +183,7 @@ Expected<TimeRecord> windowed(const TimeRecord& rec, std::size_t channel,
 constexpr std::size_t kHoldSamples = 16;
 constexpr double kHoldQuiet = 0.1;   // 20 dB below the excursion: a ringing start is ~0.7
 constexpr double kHoldOffset = 0.3;  // held well away from the equilibrium
+constexpr double kHoldMaxCorrelation = 0.5;  // white noise: 0 +- 0.25 over 16 samples
 std::size_t held_start(std::span<const double> x) {
   if (x.size() < 8 * kHoldSamples) return 0;
   std::vector<double> tail(x.end() - static_cast<std::ptrdiff_t>(x.size() / 4), x.end());
@@ -195,6 +196,14 @@ std::size_t held_start(std::span<const double> x) {
   for (double v : x) excursion = std::max(excursion, std::abs(v - final_level));
   if (!(sd < kHoldQuiet * excursion) || !(std::abs(level - final_level) > kHoldOffset * excursion))
     return 0;
+  // A hold is noise about a level: its deviations' lag-1 correlation is small; the smooth start
+  // of a slow (over-damped) decay has one near 1.
+  double c0 = 0.0, c1 = 0.0;
+  for (std::size_t i = 0; i < kHoldSamples; ++i) {
+    c0 += (head[i] - level) * (head[i] - level);
+    if (i > 0) c1 += (head[i] - level) * (head[i - 1] - level);
+  }
+  if (!(c0 > 0.0) || c1 > kHoldMaxCorrelation * c0) return 0;
   const double leave = std::max(8.0 * sd, 1e-12 * excursion);
   for (std::size_t i = kHoldSamples; i < x.size(); ++i)
     if (std::abs(x[i] - level) > leave) return i - 1;

@@ -1096,7 +1096,6 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   }
   if (drift_message) add_suspicion(id, Suspicion::kNonlinear);
   if (drift_message) id.warnings.push_back(std::move(*drift_message));
-  if (modes.harmonic > 0.0) add_suspicion(id, Suspicion::kNonlinear);
 
   // The estimates; the time fit is recommended (THEORY.md section 7: it attains the bound).
   const Estimate fit_est = time_fit_estimate(w, fs, sv, f, id.warnings);

@@ -15,13 +15,13 @@ namespace sdofid {
 /// The envelope of the peak magnitudes a_k at t_k (t from the first peak):
 ///     a(t) = B exp(-alpha t) - C     (viscous alpha = zeta w_n, Coulomb C >= 0),
 /// the free decay of an oscillator with viscous and dry friction between its sticking points
-/// (da/dt = -alpha a - C alpha / ... : a dry friction force F drops the displacement amplitude by
+/// (da/dt = -alpha a - c with c = alpha C: a dry friction force F drops the displacement amplitude by
 /// 4 F / k a cycle, C = 4 (F / k) f at alpha = 0). Fitted by least squares in a (the noise on a
 /// peak is the record's, not proportional to it), alpha by a scan and golden section with B and
 /// C linear, against the pure exponential (C = 0).
 struct EnvelopeFit {
   double alpha_per_s = kNaN, alpha_per_s_std = kNaN;  ///< viscous decay rate zeta w_n
-  double coulomb_per_s = kNaN, coulomb_per_s_std = kNaN;  ///< C: linear fall, units / s
+  double coulomb_per_s = kNaN, coulomb_per_s_std = kNaN;  ///< friction rate c = alpha C, units / s
   double rss_exponential = kNaN, rss_mixed = kNaN;
   double f_ratio = kNaN;  ///< (RSS_exp - RSS_mixed) / (RSS_mixed / (m - 3))
   std::size_t peaks = 0;
