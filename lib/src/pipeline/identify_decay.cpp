@@ -26,6 +26,7 @@
 #include "fit/fit_quality.hpp"
 #include "pipeline/damping_model.hpp"
 #include "pipeline/decay_stages.hpp"
+#include "pipeline/modes.hpp"
 #include "pipeline/qualify_decay.hpp"
 #include "sdofid/dsp/peaks.hpp"
 #include "sdofid/dsp/spectrum.hpp"
@@ -1055,6 +1056,31 @@ void fit_warnings(const TimeFit& tf, const SpectralModes& modes, std::vector<std
   }
 }
 
+// The fit's modes (issue 21, item 6: the identified one with the estimate's own stds), its
+// quality, the physical parameters, the curves and the report line.
+void fit_outputs(Identification& id, const DecayFitResult& f, const Estimate& fit_est,
+                 const DecayWindow& w, const IdentifyOptions& opt) {
+  id.modes = detail::decay_fit_modes(f);
+  for (auto& m : id.modes) {
+    if (m.natural_frequency_hz != f.mode.natural_frequency_hz) continue;
+    m.natural_frequency_hz_std = fit_est.natural_frequency_hz_std;
+    m.damping_ratio_std = fit_est.damping_ratio_std;
+  }
+  id.fit = detail::fit_quality(f);
+  if (opt.mass_kg) {
+    id.physical = physical_parameters(*opt.mass_kg, f.mode.natural_frequency_hz, f.mode.damping_ratio);
+  }
+  if (opt.keep_curves) {
+    id.curves.x.assign(w.t.begin(), w.t.end());
+    id.curves.data.assign(w.x.begin(), w.x.end());
+    id.curves.fit = evaluate_free_decay(f, w.t);
+  }
+  id.report = "free decay of " + id.channel + ": f_n = " + fmt("%.6g", f.mode.natural_frequency_hz) +
+              " Hz, zeta = " + fmt("%.5g", f.mode.damping_ratio) + " (time-domain fit over " +
+              fmt("%.4g", w.t.front()) + " .. " + fmt("%.4g", w.t.back()) + " s, R^2 = " +
+              fmt("%.4f", f.r_squared) + ")";
+}
+
 }  // namespace
 
 Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t channel,
@@ -1111,20 +1137,8 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   }
   if (std::isfinite(spec.dominant_hz) && sv.oscillating) id.estimates.push_back(spectrum_peak_estimate(spec));
   id.recommended = fit_est;
-  id.fit = detail::fit_quality(f);
+  fit_outputs(id, f, fit_est, w, opt);
   fit_warnings(*tf, modes, id.warnings);
-  if (opt.mass_kg) {
-    id.physical = physical_parameters(*opt.mass_kg, f.mode.natural_frequency_hz, f.mode.damping_ratio);
-  }
-  if (opt.keep_curves) {
-    id.curves.x.assign(w.t.begin(), w.t.end());
-    id.curves.data.assign(w.x.begin(), w.x.end());
-    id.curves.fit = evaluate_free_decay(f, w.t);
-  }
-  id.report = "free decay of " + id.channel + ": f_n = " + fmt("%.6g", f.mode.natural_frequency_hz) +
-              " Hz, zeta = " + fmt("%.5g", f.mode.damping_ratio) + " (time-domain fit over " +
-              fmt("%.4g", w.t.front()) + " .. " + fmt("%.4g", w.t.back()) + " s, R^2 = " +
-              fmt("%.4f", f.r_squared) + ")";
   // The damping model (pipeline/damping_model.cpp), the noise model and the status rules
   // (pipeline/qualify.cpp).
   if (peaks.log_decrement && sv.oscillating) detail::classify_damping(id, *peaks.log_decrement);

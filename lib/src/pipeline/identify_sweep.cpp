@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "output/format.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/pipeline/qualify.hpp"
 #include "sdofid/dsp/spectrum.hpp"
@@ -28,11 +29,7 @@
 namespace sdofid {
 namespace {
 
-std::string num(double v, int digits = 5) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+std::string num(double v, int digits = 5) { return detail::significant(v, digits); }
 
 std::string channel_label(const TimeRecord& r, std::size_t i) {
   const Channel& c = r.channels[i];
@@ -260,7 +257,7 @@ Identification sweep_identification(const TimeRecord& record, const SweepSignals
   id.kind = "sweep";
   id.source = record.source;
   id.channel = s.in_name + " -> " + s.out_name;
-  id.model = std::string(to_string(options.model));
+  id.model = std::string(to_string(*options.model));
   id.window_start_s = record.time_s.size() == n ? record.time_s.front() : 0.0;
   id.window_end_s =
       record.time_s.size() == n ? record.time_s.back() : static_cast<double>(n - 1) / fs;
@@ -346,7 +343,7 @@ SweepTimeFit best_time_fit(const std::vector<double>& xt, const std::vector<doub
   // can pass for a resonance there too).
   for (const auto& [f0, z0] : starts) {
     SweepFitOptions so;
-    so.model = options.model;
+    so.model = *options.model;
     so.initial_natural_frequency_hz = std::min(f0, kMaxStartFraction * fs);
     so.initial_damping_ratio = z0;
     so.max_iterations = options.max_iterations;
@@ -472,7 +469,7 @@ Expected<Identification> identify_sweep_impl(const TimeRecord& record, std::size
     return a;
   }
   // The time-domain route (THEORY.md sections 1 and 6): the oscillator driven by the input.
-  if (!has_time_domain_model(options.model)) {
+  if (!has_time_domain_model(*options.model)) {
     const std::string note = "the " + id.model +
                              " shape has no time-domain model (improper transfer function); the "
                              "FRF-route estimate is recommended";
@@ -509,7 +506,11 @@ Expected<Identification> identify_sweep(const TimeRecord& record, std::size_t in
                                         std::size_t output, bool frequency_domain,
                                         const IdentifyOptions& options) {
   try {
-    auto id = identify_sweep_impl(record, input, output, frequency_domain, options);
+    // The shape: as given, else receptance (a force input).
+    IdentifyOptions resolved = options;
+    resolved.model = options.model.value_or(FrfModel::kReceptance);
+    auto id = identify_sweep_impl(record, input, output, frequency_domain, resolved);
+    if (id) id->model_source = options.model ? ModelSource::kOption : ModelSource::kDefault;
     if (id) qualify(*id);  // the status rules (pipeline/qualify.cpp)
     return id;
   } catch (const std::exception& e) {

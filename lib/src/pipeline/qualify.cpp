@@ -43,6 +43,7 @@ std::string_view suspicion_code(Suspicion s) noexcept {
     case Suspicion::kNotADecay: return "not_a_decay";
     case Suspicion::kNoResonanceInBand: return "no_resonance_in_band";
     case Suspicion::kHitsDisagree: return "hits_disagree";
+    case Suspicion::kModelAmbiguous: return "model_ambiguous";
   }
   return "unknown";
 }
@@ -74,6 +75,9 @@ std::string_view suspicion_text(Suspicion s) noexcept {
       return "suspect: the band holds no resolved resonance peak";
     case Suspicion::kHitsDisagree:
       return "suspect: the decays of the record disagree beyond their errors (chi^2 test)";
+    case Suspicion::kModelAmbiguous:
+      return "suspect: the FRF's shape is not known and the shapes that fit alike give different "
+             "poles";
   }
   return "suspect";
 }
@@ -201,6 +205,13 @@ void assess_decay(Identification& id, const DecayFitResult& f, std::span<const d
     e->numbers.emplace_back("noise_ar_order", static_cast<double>(noise.coefficients.size()));
     e->numbers.emplace_back("noise_ar1", noise.coefficients.empty() ? 0.0 : noise.coefficients[0]);
     e->numbers.emplace_back("noise_spectrum_ratio", ratio);
+  }
+  // Every mode of the fit, by the noise spectrum's ratio at its own frequency.
+  for (ModeEstimate& m : id.modes) {
+    const double fm = damped_frequency_hz(m.natural_frequency_hz, m.damping_ratio);
+    const double r = std::isfinite(fm) ? ar_spectrum_ratio(noise, fm, fs) : 1.0;
+    m.natural_frequency_hz_std *= std::sqrt(r);
+    m.damping_ratio_std *= std::sqrt(r);
   }
   // The oscillation hardly decays: its envelope keeps over 95 % of itself over the window (the
   // route's own warning, identify_decay.cpp: kHardlyDecays): no free decay, or not much of one.
