@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -68,6 +69,50 @@ TEST(Backbone, SofteningFrequencyAgainstAmplitude) {
   EXPECT_LT(b.slope_hz, 0.0);
   EXPECT_GT(std::abs(b.slope_hz), 5.0 * b.slope_hz_std);
   EXPECT_GT(b.points.size(), 10u);
+}
+
+}  // namespace
+}  // namespace sdofid
+
+
+namespace sdofid {
+namespace {
+
+// Upper quantiles of F(1, nu) from the F tables (and F(1, nu) = t(nu)^2): the tail at each is
+// 1 - the quantile's level.
+TEST(FTest, UpperTailMatchesTheTables) {
+  struct Q { std::size_t nu; double f; double tail; };
+  for (const Q q : {Q{1, 161.45, 0.05}, Q{2, 98.50, 0.01}, Q{3, 10.13, 0.05}, Q{7, 12.25, 0.01},
+                    Q{10, 21.04, 0.001}, Q{14, 11.06, 0.005}, Q{30, 4.17, 0.05},
+                    Q{120, 6.85, 0.01}}) {
+    EXPECT_NEAR(sdofid::f1_upper_tail(q.f, q.nu), q.tail, 0.02 * q.tail) << "nu " << q.nu;
+  }
+  EXPECT_DOUBLE_EQ(sdofid::f1_upper_tail(0.0, 5), 1.0);
+  EXPECT_TRUE(std::isnan(sdofid::f1_upper_tail(3.0, 0)));
+}
+
+// The envelope rule's false alarms (issue 22 item 6): on exponential envelopes (viscous decays)
+// over a grid of peak counts, decay rates and noise levels, the Coulomb/suspect test (tail
+// probability below 0.5 % with C > 0) fires in at most 1 % of 2400 seeded sets; the rate is
+// that of the F test, about 0.25 %, and the bound leaves room for the binomial scatter.
+TEST(Envelope, FalseAlarmRateOnExponentialEnvelopesIsBelowOnePercent) {
+  int fired = 0, total = 0;
+  unsigned seed = 100;
+  for (const std::size_t peaks : {8u, 12u, 20u, 40u}) {
+    for (const double rate : {0.2, 0.5, 1.0}) {
+      for (const double noise : {0.001, 0.01}) {
+        for (int k = 0; k < 100; ++k, ++total) {
+          const Peaks p = make_peaks(10.0, peaks, [rate](double t) { return std::exp(-rate * t); },
+                                     noise, ++seed);
+          const EnvelopeFit e = fit_envelope(p.t, p.a);
+          fired += e.valid && e.p_value < 0.005 && e.coulomb_per_s > 0.0 ? 1 : 0;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(total, 2400);
+  EXPECT_LE(fired, total / 100) << fired << " of " << total;
+  std::printf("envelope false alarms: %d of %d\n", fired, total);
 }
 
 }  // namespace

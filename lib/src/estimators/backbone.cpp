@@ -85,6 +85,23 @@ double best_alpha(std::span<const double> t, std::span<const double> a, double a
 
 }  // namespace
 
+double f1_upper_tail(double f, std::size_t dof) noexcept {
+  if (dof == 0 || std::isnan(f)) return kNaN;
+  if (!(f > 0.0)) return 1.0;
+  const double nu = static_cast<double>(dof);
+  const double theta = std::atan(std::sqrt(f / nu));
+  const double c = std::cos(theta), s = std::sin(theta);
+  double term = dof % 2 == 1 ? c : 1.0, sum = term;
+  // The terms' ratio: cos^2 theta times (k - 1) / k, from k = 2 (odd) or k = 1 (even) by 2.
+  for (std::size_t k = dof % 2 == 1 ? 2 : 1; k + 2 <= dof; k += 2) {
+    term *= c * c * static_cast<double>(k) / static_cast<double>(k + 1);
+    sum += term;
+  }
+  const double a = dof % 2 == 1 ? (dof == 1 ? 2.0 * theta / std::numbers::pi : 2.0 / std::numbers::pi * (theta + s * sum))
+                                : s * sum;
+  return std::clamp(1.0 - a, 0.0, 1.0);
+}
+
 EnvelopeFit fit_envelope(std::span<const double> time_s, std::span<const double> magnitude) {
   EnvelopeFit out;
   const std::size_t m = std::min(time_s.size(), magnitude.size());
@@ -108,6 +125,7 @@ EnvelopeFit fit_envelope(std::span<const double> time_s, std::span<const double>
   const double dof = static_cast<double>(m) - 3.0;
   const double s2 = out.rss_mixed / dof;
   out.f_ratio = (out.rss_exponential - out.rss_mixed) / std::max(s2, 1e-300);
+  out.p_value = f1_upper_tail(out.f_ratio, m - 3);
   // Covariance of (B, C, alpha) from the Jacobian at the optimum.
   Eigen::MatrixXd j(m, 3);
   for (std::size_t i = 0; i < m; ++i) {

@@ -30,13 +30,31 @@ void note(Identification& id, const char* name, double value) {
     if (e.method == "log_decrement_regression") e.numbers.emplace_back(name, value);
 }
 
+// The envelope falls faster than exponential at the end (C > 0, as friction makes it) beyond
+// chance (p < kEnvelopeP) but with too small a friction share to call it Coulomb: suspect, the viscous
+// zeta describes no envelope the record has.
+bool envelope_not_exponential(Identification& id, const EnvelopeFit& env, double friction_share) {
+  if (!env.valid || !(env.p_value < kEnvelopeP) || !(env.coulomb_per_s > 0.0) ||
+      !(friction_share >= kEnvelopeSuspectShare))
+    return false;
+  id.warnings.push_back("the peak envelope is not exponential (F = " + fmt("%.3g", env.f_ratio) +
+                        ", p = " + fmt("%.2g", env.p_value) + " against B exp(-alpha t) - C): "
+                        "dry friction or another nonlinearity; zeta is an average over amplitude");
+  add_suspicion(id, Suspicion::kNonlinear);
+  return true;
+}
+
 bool coulomb(Identification& id, const LogDecrementResult& ld) {
   const EnvelopeFit env = fit_envelope(ld.peak_time_s, ld.peak_value);
   note(id, "envelope_coulomb_f_ratio", env.f_ratio);
-  if (!env.valid || !(env.f_ratio > kCoulombF) || !(env.coulomb_per_s > 0.0)) return false;
+  note(id, "envelope_coulomb_p_value", env.p_value);
   const double span = ld.peak_time_s.back() - ld.peak_time_s.front();
   const double fall = ld.peak_value.front() - ld.peak_value.back();
-  if (!(env.coulomb_per_s * span >= kCoulombShare * fall)) return false;
+  const double friction_share = env.coulomb_per_s * span / fall;
+  note(id, "envelope_friction_share", friction_share);
+  if (!env.valid || !(env.p_value < kEnvelopeP) || !(env.coulomb_per_s > 0.0) ||
+      !(friction_share >= kCoulombShare))
+    return envelope_not_exponential(id, env, friction_share);
   const double fd = ld.damped_frequency_hz;
   const double wd = kTwoPi * fd;
   const double z = std::clamp(env.alpha_per_s / wd, 0.0, 0.99);

@@ -8,8 +8,8 @@ namespace sdofid::detail {
 
 /// From the decay's same-sign peaks (ld.peak_time_s, ld.peak_value):
 /// - Coulomb: the envelope a(t) = B e^{-alpha t} - C (fit_envelope) beats the exponential by an
-///   F ratio over kCoulombF (the likelihood-ratio test of C = 0: B, C and alpha are strongly
-///   correlated, so C's own std says little), C > 0, and the linear part makes at least
+///   F ratio of tail probability below kEnvelopeP (the likelihood-ratio test of C = 0: B, C and
+///   alpha are strongly correlated, so C's own std says little), C > 0, and the linear part makes at least
 ///   kCoulombShare of the envelope's fall: damping_model kCoulomb, the recommended estimate
 ///   "coulomb_envelope" (f_n from the peak times, zeta the viscous part alpha / w_n, the friction
 ///   as the amplitude lost per cycle C / f_d with its std);
@@ -20,8 +20,15 @@ namespace sdofid::detail {
 /// A nonlinear model identified, the kNonlinear suspicion it explains is dropped.
 void classify_damping(Identification& id, const LogDecrementResult& ld);
 
-/// F(1, m - 3) beyond 30: 2e-6 under the viscous null for m >= 12 peaks (F table).
-inline constexpr double kCoulombF = 30.0;
+/// The F test of C = 0 (F(1, m - 3) tail below 0.5 %) with C > 0: half the 1 % false-alarm
+/// budget of a warning (issue 22 item 6), since only one sign of C counts; measured on
+/// exponential envelopes in tests/estimators/backbone_test.cpp (Envelope.FalseAlarmRate...).
+/// With a friction share of the fall over kCoulombShare: Coulomb; over kEnvelopeSuspectShare:
+/// suspect (kNonlinear), the viscous zeta describing no envelope the record has.
+inline constexpr double kEnvelopeP = 0.005;
+/// A smaller friction-like share moves zeta by less than its 10 % tolerance (a long record
+/// resolves tiny ones): no suspicion for it.
+inline constexpr double kEnvelopeSuspectShare = 0.10;
 /// Friction explains at least a quarter of the amplitude lost: below, viscous describes it.
 inline constexpr double kCoulombShare = 0.25;
 /// Slope of f against A^2 beyond 5 std (3e-7 two-sided under a linear oscillator).

@@ -24,9 +24,20 @@ struct EnvelopeFit {
   double coulomb_per_s = kNaN, coulomb_per_s_std = kNaN;  ///< friction rate c = alpha C, units / s
   double rss_exponential = kNaN, rss_mixed = kNaN;
   double f_ratio = kNaN;  ///< (RSS_exp - RSS_mixed) / (RSS_mixed / (m - 3))
+  double p_value = kNaN;  ///< P(F(1, m - 3) > f_ratio): the ratio's tail under exponential
   std::size_t peaks = 0;
   bool valid = false;
 };
+
+/// Upper tail P(F > f) of Fisher's F(1, dof) distribution, f >= 0: F(1, nu) is the square of
+/// Student's t(nu), so P = 1 - A(sqrt f | nu), with A(t | nu) = P(|T| <= t) in the closed form
+/// for integer nu (Abramowitz & Stegun 26.7.3-4; theta = atan(t / sqrt(nu))):
+///   nu odd:  A = (2/pi) [theta + sin theta (cos theta + 2/3 cos^3 theta + ... +
+///            (2 4 ... (nu-3)) / (1 3 ... (nu-2)) cos^(nu-2) theta)]   (nu = 1: 2 theta / pi);
+///   nu even: A = sin theta [1 + 1/2 cos^2 theta + 1 3 / (2 4) cos^4 theta + ... +
+///            (1 3 ... (nu-3)) / (2 4 ... (nu-2)) cos^(nu-2) theta].
+/// NaN for dof = 0 or f NaN.
+[[nodiscard]] double f1_upper_tail(double f, std::size_t dof) noexcept;
 
 /// Fits EnvelopeFit to peak times and magnitudes (at least 6 peaks; otherwise valid = false).
 [[nodiscard]] EnvelopeFit fit_envelope(std::span<const double> time_s,
