@@ -10,8 +10,10 @@ set(SDOFID_SOURCES
   src/dsp/pulse.cpp
   src/dsp/spectrum.cpp
   src/dsp/welch.cpp
+  src/estimators/backbone.cpp
   src/estimators/half_power.cpp
   src/estimators/log_decrement.cpp
+  src/estimators/noise_model.cpp
   src/estimators/random_decrement.cpp
   src/fit/ceres_support.cpp
   src/fit/decay_fit.cpp
@@ -31,6 +33,8 @@ set(SDOFID_SOURCES
   src/pipeline/api.cpp
   src/pipeline/batch.cpp
   src/pipeline/classify.cpp
+  src/pipeline/damping_model.cpp
+  src/pipeline/hits.cpp
   src/pipeline/identify_ambient.cpp
   src/pipeline/identify_decay.cpp
   src/pipeline/identify_file.cpp
@@ -39,7 +43,8 @@ set(SDOFID_SOURCES
   src/pipeline/identify_multi.cpp
   src/pipeline/identify_sweep.cpp
   src/pipeline/model_choice.cpp
-  src/pipeline/modes.cpp)
+  src/pipeline/modes.cpp
+  src/pipeline/qualify.cpp)
 list(TRANSFORM SDOFID_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(SDOFID_PRIVATE_HEADERS
   src/dsp/fft.hpp
@@ -48,10 +53,12 @@ set(SDOFID_PRIVATE_HEADERS
   src/fit/fit_quality.hpp
   src/io/file_kind.hpp
   src/output/format.hpp
+  src/pipeline/damping_model.hpp
   src/pipeline/decay_stages.hpp
   src/pipeline/frf_route.hpp
   src/pipeline/frf_stages.hpp
-  src/pipeline/modes.hpp)
+  src/pipeline/modes.hpp
+  src/pipeline/qualify_decay.hpp)
 list(TRANSFORM SDOFID_PRIVATE_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 # The public C++ headers (installed under include/sdofid/<stage>/); sdofid/sdofid.hpp forwards
 # every one of them.
@@ -63,8 +70,10 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/dsp/pulse.hpp
   sdofid/dsp/spectrum.hpp
   sdofid/dsp/welch.hpp
+  sdofid/estimators/backbone.hpp
   sdofid/estimators/half_power.hpp
   sdofid/estimators/log_decrement.hpp
+  sdofid/estimators/noise_model.hpp
   sdofid/estimators/random_decrement.hpp
   sdofid/fit/decay_fit.hpp
   sdofid/fit/frf_fit.hpp
@@ -84,8 +93,10 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/pipeline/api.hpp
   sdofid/pipeline/batch.hpp
   sdofid/pipeline/classify.hpp
+  sdofid/pipeline/hits.hpp
   sdofid/pipeline/identify.hpp
-  sdofid/pipeline/identify_multi.hpp)
+  sdofid/pipeline/identify_multi.hpp
+  sdofid/pipeline/qualify.hpp)
 set(SDOFID_HEADERS ${SDOFID_PUBLIC_HEADERS})
 list(TRANSFORM SDOFID_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/include/)
 set(SDOFID_C_HEADER ${CMAKE_CURRENT_SOURCE_DIR}/include/sdofid.h)

@@ -412,7 +412,18 @@ void bind_identification(py::module_& m) {
       .def_readonly("hits", &Id::hits, "each decay's own result (several decays in a record)")
       .def_readonly("damping_model", &Id::damping_model)
       .def_readonly("backbone", &Id::backbone, "f_n and zeta against amplitude (nonlinear)")
-      .def_readonly("warnings", &Id::warnings, "why the result may be wrong (list of str)")
+      .def_property_readonly(
+          "warnings", [](const Id& id) { return sdofid::displayed_warnings(id); },
+          "why the result may be wrong (list of str; the reasons of a suspect status last)")
+      .def_property_readonly(
+          "suspect_reasons",
+          [](const Id& id) {
+            std::vector<std::string> codes;
+            for (const sdofid::Suspicion s : id.suspicions)
+              codes.emplace_back(sdofid::suspicion_code(s));
+            return codes;
+          },
+          "why the result is suspect: codes such as 'damping_at_bound' (list of str)")
       .def_readonly("report", &Id::report)
       .def_readonly("sample_rate_hz", &Id::sample_rate_hz, "in Hz (nan for FRF tables)")
       .def_readonly("samples", &Id::samples, "samples (or FRF lines) in the record")

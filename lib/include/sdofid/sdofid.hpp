@@ -10,8 +10,10 @@
 #include "sdofid/dsp/pulse.hpp"
 #include "sdofid/dsp/spectrum.hpp"
 #include "sdofid/dsp/welch.hpp"
+#include "sdofid/estimators/backbone.hpp"
 #include "sdofid/estimators/half_power.hpp"
 #include "sdofid/estimators/log_decrement.hpp"
+#include "sdofid/estimators/noise_model.hpp"
 #include "sdofid/estimators/random_decrement.hpp"
 #include "sdofid/fit/decay_fit.hpp"
 #include "sdofid/fit/frf_fit.hpp"
@@ -31,8 +33,10 @@
 #include "sdofid/pipeline/api.hpp"
 #include "sdofid/pipeline/batch.hpp"
 #include "sdofid/pipeline/classify.hpp"
+#include "sdofid/pipeline/hits.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/pipeline/identify_multi.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 
 namespace sdofid {
 inline constexpr std::string_view kVersion = "0.1.0";

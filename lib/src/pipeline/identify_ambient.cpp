@@ -5,6 +5,7 @@
 #include "sdofid/pipeline/ambient.hpp"
 
 #include "pipeline/modes.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -610,7 +611,7 @@ void check_agreement(Identification& id) {
   const bool zeta = disagree(a, b, &Estimate::damping_ratio, &Estimate::damping_ratio_std);
   const bool fn = disagree(a, b, &Estimate::natural_frequency_hz, &Estimate::natural_frequency_hz_std);
   if (!zeta && !fn) return;
-  id.status = Status::kSuspect;
+  add_suspicion(id, Suspicion::kSpectralRdDisagree);
   id.warnings.push_back("the spectral and random-decrement estimates disagree by more than " +
                         fmt("%.0f", kDisagreementSigmas) + " combined standard errors (" +
                         (zeta ? "zeta " + fmt("%.4g", a.damping_ratio) + " vs " + fmt("%.4g", b.damping_ratio)
@@ -634,7 +635,7 @@ Expected<void> check_length(Identification& id, double fn, double zeta, double d
                           " or more would do");
   }
   if (alpha < kSuspectCorrelationTimes) {
-    id.status = Status::kSuspect;
+    add_suspicion(id, Suspicion::kRecordTooShort);
     id.warnings.push_back(holds + ", fewer than the " + fmt("%.0f", kSuspectCorrelationTimes) +
                           " its estimators need for honest standard errors (the periodogram's "
                           "resolution biases zeta): a record of " + need + " or more would do");
@@ -718,6 +719,7 @@ Expected<Identification> identify_one_channel(const TimeRecord& rec, std::size_t
   id.fit.residuals = sr->fit.lines;
   id.fit.parameters = 4;
   if (io.keep_curves) keep_curves(id, *sr);
+  qualify(id);  // the status rules every route shares (pipeline/qualify.cpp)
   return id;
 }
 

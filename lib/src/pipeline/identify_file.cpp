@@ -11,8 +11,10 @@
 #include "sdofid/io/frf.hpp"
 #include "sdofid/pipeline/ambient.hpp"
 #include "sdofid/pipeline/classify.hpp"
+#include "sdofid/pipeline/hits.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/pipeline/identify_multi.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 #include "sdofid/io/uff.hpp"
 
 namespace sdofid {
@@ -42,9 +44,9 @@ std::optional<Route> parse_route(std::string_view name) noexcept {
 
 namespace {
 
-// Input/output record: input defaults to the first channel, output to the next.
-Expected<Identification> from_sweep(const TimeRecord& rec, const FileOptions& o,
-                                    const std::filesystem::path& path) {
+// The sweep's two columns: input defaults to the first channel, output to the next.
+Expected<std::pair<std::size_t, std::size_t>> sweep_columns(const TimeRecord& rec,
+                                                            const FileOptions& o) {
   const std::size_t channels = rec.channels.size();
   std::size_t in = 0, out = 1;
   if (!o.input.empty()) {
@@ -61,9 +63,16 @@ Expected<Identification> from_sweep(const TimeRecord& rec, const FileOptions& o,
   }
   if (in == out || in >= channels || out >= channels) {
     return make_error(ErrorCode::kInvalidArgument,
-                      "a sweep needs two different columns for input and output", path.string());
+                      "a sweep needs two different columns for input and output", rec.source);
   }
-  return identify_sweep(rec, in, out, o.frf || o.kind == Route::kFrf, o.identify);
+  return std::pair{in, out};
+}
+
+// The chosen sweep (--input, --output, --frf, --kind sweep or frf).
+Expected<Identification> from_sweep(const TimeRecord& rec, const FileOptions& o) {
+  auto io = sweep_columns(rec, o);
+  if (!io) return std::unexpected(io.error());
+  return identify_sweep(rec, io->first, io->second, o.frf || o.kind == Route::kFrf, o.identify);
 }
 
 // The route of a time record by its plan (classified, or set by the options).
@@ -71,7 +80,7 @@ Expected<Identification> route_time_record(const TimeRecord& rec, const RecordPl
                                            const IdentifyOptions& options) {
   switch (plan.kind) {
     case RecordClass::kFreeDecay:
-      return identify_free_decay(rec, plan.responses.empty() ? 0 : plan.responses.front(), options);
+      return identify_decay_record(rec, plan.responses.empty() ? 0 : plan.responses.front(), options);
     case RecordClass::kMultiResponse:
       return identify_responses(rec, plan, options);
     case RecordClass::kImpact:
@@ -140,26 +149,28 @@ Expected<RecordPlan> forced_plan(const TimeRecord& rec, const FileOptions& o) {
 }
 
 // A route forced by --kind; the result says so (kind_source).
-Expected<Identification> forced_route(const TimeRecord& rec, const FileOptions& o,
-                                      const std::filesystem::path& path) {
+Expected<Identification> forced_route(const TimeRecord& rec, const FileOptions& o) {
   Expected<Identification> id;
   if (*o.kind == Route::kSweep || *o.kind == Route::kFrf) {
-    id = from_sweep(rec, o, path);
+    id = from_sweep(rec, o);
   } else {
     auto plan = forced_plan(rec, o);
     if (!plan) return std::unexpected(plan.error());
     id = route_time_record(rec, *plan, o.identify);
     if (id && rec.channels.size() > 1 && o.column.empty()) id->columns = column_beliefs(*plan);
   }
-  if (id) id->kind_source = KindSource::kOption;
+  if (!id) return id;
+  id->kind_source = KindSource::kOption;
+  qualify(*id);  // pipeline/qualify.cpp; idempotent
   return id;
 }
 
-// A time record: the route --kind forces, else the one its classification (or --column,
-// --input, --output, --frf) chooses.
-Expected<Identification> from_time_record(const TimeRecord& rec, const FileOptions& o,
-                                          const std::filesystem::path& path) {
-  if (o.kind) return forced_route(rec, o, path);
+// A time record: the route --kind forces, else the chosen channel's (ambient when it is
+// stationary response, else its decays), the chosen sweep, or the classified route (issue 21,
+// item 1: what the record is, from its names and signals) with what each column was taken for
+// where there was a choice; then the status rules.
+Expected<Identification> from_time_record(const TimeRecord& rec, const FileOptions& o) {
+  if (o.kind) return forced_route(rec, o);
   const std::size_t channels = rec.channels.size();
   const bool sweep_chosen = !o.input.empty() || !o.output.empty();
   if (!o.column.empty() || (channels == 1 && (sweep_chosen || o.frf))) {
@@ -167,12 +178,11 @@ Expected<Identification> from_time_record(const TimeRecord& rec, const FileOptio
     if (!ch) return std::unexpected(ch.error());
     return route_time_record(rec, single_channel_plan(rec, *ch), o.identify);
   }
-  if (sweep_chosen || o.frf) return from_sweep(rec, o, path);
-  // What the record is, from its names and signals (issue 21, item 1).
+  if (sweep_chosen || o.frf) return from_sweep(rec, o);
   const RecordPlan plan = classify_record(rec);
   Expected<Identification> id = route_time_record(rec, plan, o.identify);
-  // What each column was taken for, where there was a choice (two channels or more).
   if (id && channels > 1) id->columns = column_beliefs(plan);
+  if (id) qualify(*id);  // pipeline/qualify.cpp; idempotent
   return id;
 }
 
@@ -199,7 +209,7 @@ Expected<Identification> from_uff(const std::filesystem::path& path, const FileO
   if (fn.function_type == 1) {
     auto rec = to_time_record(fn, path.string());
     if (!rec) return std::unexpected(rec.error());
-    auto id = from_time_record(*rec, o, path);
+    auto id = from_time_record(*rec, o);
     if (id) id->channel = "block " + std::to_string(index + 1);
     return id;
   }
@@ -233,7 +243,7 @@ Expected<Identification> identify_file(const std::filesystem::path& path, const 
   to.sample_rate_hz = o.sample_rate_hz;
   auto rec = to_time_record(std::move(*table), to);
   if (!rec) return std::unexpected(rec.error());
-  return from_time_record(*rec, o, path);
+  return from_time_record(*rec, o);
 }
 
 }  // namespace sdofid

@@ -38,6 +38,7 @@
 #include "sdofid/estimators/half_power.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "pipeline/frf_route.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 
 namespace sdofid {
 namespace {

@@ -13,6 +13,7 @@
 #include "sdofid/dsp/pulse.hpp"
 #include "sdofid/fit/sweep.hpp"
 #include "sdofid/pipeline/identify_multi.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 
 namespace sdofid {
 namespace {
@@ -23,6 +24,41 @@ std::string num(double v, int digits = 5) { return detail::significant(v, digits
 // initial envelope at the record's end, and brings it down to this fraction (1 %: the usual
 // choice in impact testing, where the window's added damping is then a known correction).
 constexpr double kResidualEnvelope = 0.01;
+
+// Two estimates of one mode more than this fraction of its half-power bandwidth 2 zeta f_n
+// apart in f_n differ by more than a user can read off a plotted FRF: the result is suspect.
+constexpr double kSuspectBandwidthFraction = 0.5;
+
+// The larger of the f_n and zeta differences of two estimates, in combined standard errors.
+double sigmas_apart(const Estimate& a, const Estimate& b) {
+  const double df = std::abs(a.natural_frequency_hz - b.natural_frequency_hz) /
+                    std::hypot(a.natural_frequency_hz_std, b.natural_frequency_hz_std);
+  const double dz = std::abs(a.damping_ratio - b.damping_ratio) /
+                    std::hypot(a.damping_ratio_std, b.damping_ratio_std);
+  return std::max(std::isnan(df) ? 0.0 : df, std::isnan(dz) ? 0.0 : dz);
+}
+
+// The FRF of the hit replaces the time fit when it is the better determined and the two agree
+// within kDisagreeSigmas combined standard errors (one mode seen two ways). When they do not,
+// one error bar is wrong: the time fit of the free decay (THEORY.md section 7) is kept and a
+// warning says so; more than kSuspectBandwidthFraction of the bandwidth apart, it is suspect.
+void choose_impact_estimate(Identification& id, const Estimate& fe) {
+  if (!fe.valid) return;
+  const Estimate& te = id.recommended;
+  const double apart = sigmas_apart(te, fe);
+  if (apart <= kDisagreeSigmas) {
+    if (detail::relative_error(fe) < detail::relative_error(te)) id.recommended = fe;
+    return;
+  }
+  id.warnings.push_back("the free decay after the hit and the hit's FRF disagree (" +
+                        num(apart, 3) + " std apart; FRF: f_n = " +
+                        num(fe.natural_frequency_hz, 7) + " Hz, zeta = " +
+                        num(fe.damping_ratio, 4) + "): the time fit is kept");
+  const double bandwidth_hz = 2.0 * te.damping_ratio * te.natural_frequency_hz;
+  if (std::abs(fe.natural_frequency_hz - te.natural_frequency_hz) >
+      kSuspectBandwidthFraction * bandwidth_hz)
+    add_suspicion(id, Suspicion::kEstimatorsDisagree);
+}
 
 
 // The record from sample `from` on (the free decay after the hit).
@@ -159,8 +195,7 @@ Expected<Identification> identify_impact(const TimeRecord& rec, const RecordPlan
     id.warnings.push_back("the FRF of the hit gave no estimate: " + frf.error().message);
   } else {
     id.estimates.push_back(frf->estimate);
-    const Estimate& fe = frf->estimate;
-    if (fe.valid && detail::relative_error(fe) < detail::relative_error(id.recommended)) id.recommended = fe;
+    choose_impact_estimate(id, frf->estimate);
   }
   if (opt.mass_kg) {
     id.physical = physical_parameters(*opt.mass_kg, id.recommended.natural_frequency_hz,

@@ -22,6 +22,7 @@
 
 #include "output/format.hpp"
 #include "sdofid/pipeline/identify.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 #include "sdofid/dsp/spectrum.hpp"
 #include "sdofid/fit/sweep.hpp"
 
@@ -510,6 +511,7 @@ Expected<Identification> identify_sweep(const TimeRecord& record, std::size_t in
     resolved.model = options.model.value_or(FrfModel::kReceptance);
     auto id = identify_sweep_impl(record, input, output, frequency_domain, resolved);
     if (id) id->model_source = options.model ? ModelSource::kOption : ModelSource::kDefault;
+    if (id) qualify(*id);  // the status rules (pipeline/qualify.cpp)
     return id;
   } catch (const std::exception& e) {
     return make_error(ErrorCode::kInternal, std::string("identify_sweep failed: ") + e.what(),

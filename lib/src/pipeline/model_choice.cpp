@@ -11,6 +11,7 @@
 #include "output/format.hpp"
 #include "pipeline/frf_route.hpp"
 #include "sdofid/pipeline/identify.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 
 namespace sdofid {
 namespace {
@@ -129,7 +130,7 @@ Expected<Identification> choose_by_criterion(const FrfRecord& frf, const Identif
       std::string w = "the FRF's shape is uncertain: " + id.model + " and " + second.model +
                       " fit it alike (BIC " + num(std::abs(delta), 3) + " apart)";
       if (apart > kPoleDisagreementSigmas) {
-        id.status = Status::kSuspect;
+        add_suspicion(id, Suspicion::kModelAmbiguous);
         w += ", and their poles differ (" + second.model + ": f_n = " +
              num(b.natural_frequency_hz, 7) + " Hz, zeta = " + num(b.damping_ratio, 4) + ", " +
              num(apart, 3) + " std apart); name the FRF's quantity or give the model";
@@ -145,7 +146,10 @@ Expected<Identification> choose_by_criterion(const FrfRecord& frf, const Identif
 
 }  // namespace
 
-Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOptions& options) {
+namespace {
+
+Expected<Identification> identify_frf_resolved(const FrfRecord& frf,
+                                               const IdentifyOptions& options) {
   if (options.model) {
     auto id = detail::identify_frf_shape(frf, options);
     if (!id) return id;
@@ -165,6 +169,14 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
     return id;
   }
   return choose_by_criterion(frf, options);
+}
+
+}  // namespace
+
+Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOptions& options) {
+  auto id = identify_frf_resolved(frf, options);
+  if (id) qualify(*id);  // the status rules (pipeline/qualify.cpp)
+  return id;
 }
 
 }  // namespace sdofid
