@@ -15,7 +15,9 @@ set(SDOFID_SOURCES
   src/fit/frf_fit.cpp
   src/fit/sweep.cpp
   src/io/csv.cpp
+  src/io/csv_head.cpp
   src/io/frf.cpp
+  src/io/gaps.cpp
   src/io/uff.cpp
   src/model/crlb.cpp
   src/model/oscillator.cpp
@@ -34,6 +36,8 @@ set(SDOFID_PRIVATE_HEADERS
   src/dsp/median.hpp
   src/fit/ceres_support.hpp
   src/fit/fit_quality.hpp
+  src/io/csv_head.hpp
+  src/io/csv_text.hpp
   src/io/file_kind.hpp
   src/output/format.hpp)
 list(TRANSFORM SDOFID_PRIVATE_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
@@ -52,6 +56,7 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/fit/sweep.hpp
   sdofid/io/csv.hpp
   sdofid/io/frf.hpp
+  sdofid/io/gaps.hpp
   sdofid/io/uff.hpp
   sdofid/model/crlb.hpp
   sdofid/model/oscillator.hpp

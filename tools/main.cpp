@@ -43,15 +43,14 @@ bool ends_with_slash(const std::string& s) {
   return !s.empty() && s.back() == '/';
 }
 
-// The records named on the command line: a directory written with a trailing '/' stands for
-// every *.csv, *.uff and *.unv in it, sorted; anything else is taken as a record (a directory
-// without the '/' is then refused by identify_file, as before).
+// The records named on the command line: a directory, with or without a trailing '/', stands
+// for every record in it (list_records), sorted; anything else is taken as a record.
 sdofid::Expected<std::vector<fs::path>> expand_inputs(const std::vector<std::string>& args,
                                                       bool& any_directory) {
   std::vector<fs::path> out;
   for (const std::string& a : args) {
     std::error_code ec;
-    if (ends_with_slash(a) && fs::is_directory(a, ec)) {
+    if (fs::is_directory(a, ec)) {
       any_directory = true;
       auto list = sdofid::list_records(a);
       if (!list) return std::unexpected(list.error());
@@ -224,10 +223,14 @@ int main(int argc, char** argv) try {
       if (err.file.empty()) err.file = item.path.string();
       std::cerr << "sdof-id: error: " << err.to_string() << "\n";
       if (json) std::cout << sdofid::error_to_json(err, -1) << "\n";
-    } else if (json) {
-      std::cout << sdofid::to_json(*item.result, 2) << "\n";
     } else {
-      std::cout << sdofid::format_report(*item.result);
+      std::cout << (json ? sdofid::to_json(*item.result, 2) + "\n"
+                         : sdofid::format_report(*item.result));
+      if (item.result->status == sdofid::Status::kSuspect) {
+        std::cerr << "sdof-id: " << item.path.string() << ": suspect result (exit 6)";
+        if (!item.result->warnings.empty()) std::cerr << ": " << item.result->warnings.back();
+        std::cerr << "\n";
+      }
     }
   } else if (json) {
     for (const auto& item : items) std::cout << sdofid::batch_json_line(item) << "\n";
@@ -239,10 +242,14 @@ int main(int argc, char** argv) try {
   }
   std::cout.flush();
   if (batch && worst != 0) {
-    std::size_t failed = 0;
-    for (const auto& item : items) failed += item.result ? 0 : 1;
-    std::cerr << "sdof-id: " << failed << " of " << items.size() << " records failed (exit code "
-              << worst << ")\n";
+    std::size_t failed = 0, suspect = 0;
+    for (const auto& item : items) {
+      failed += item.result ? 0 : 1;
+      suspect += item.result && item.result->status == sdofid::Status::kSuspect;
+    }
+    std::cerr << "sdof-id: " << failed << " of " << items.size() << " records failed";
+    if (suspect > 0) std::cerr << ", " << suspect << " suspect";
+    std::cerr << " (exit code " << worst << ")\n";
   }
 
   // Outputs, each written whole or not at all.

@@ -42,7 +42,7 @@ struct TempDir {
 };
 
 const std::string kDecay = shared("cases/decay_03.csv");
-const std::string kBad = shared("cases/bad_nan.csv");
+const std::string kBad = shared("cases/bad_text.csv");
 const std::string kFrf = shared("cases/frf_receptance.csv");
 
 TEST(CliBatch, ABadRecordInTheMiddleIsReportedInItsRowAndTheOthersGoOn) {
@@ -57,8 +57,8 @@ TEST(CliBatch, ABadRecordInTheMiddleIsReportedInItsRowAndTheOthersGoOn) {
   EXPECT_TRUE(has(lines[1], "free_decay") && has(lines[1], " ok")) << lines[1];
   EXPECT_TRUE(has(lines[1], "47.8")) << lines[1];
   EXPECT_TRUE(lines[2].starts_with(kBad));
-  EXPECT_TRUE(has(lines[2], "error (exit 4): ") && has(lines[2], "bad_nan.csv:52:2:") &&
-              has(lines[2], "non-finite"))
+  EXPECT_TRUE(has(lines[2], "error (exit 4): ") && has(lines[2], "bad_text.csv:3:2:") &&
+              has(lines[2], "not a number"))
       << lines[2];
   EXPECT_TRUE(lines[3].starts_with(kFrf));
   EXPECT_TRUE(has(lines[3], "frf") && has(lines[3], " ok")) << lines[3];
@@ -92,7 +92,7 @@ TEST(CliBatch, JsonLinesOneObjectPerRecord) {
   ASSERT_TRUE(j[1].contains("error"));
   EXPECT_EQ(j[1]["line"], 52);
   EXPECT_EQ(j[1]["exit_code"], 4);
-  EXPECT_TRUE(has(j[1]["file"].get<std::string>(), "bad_nan.csv"));
+  EXPECT_TRUE(has(j[1]["file"].get<std::string>(), "bad_text.csv"));
   EXPECT_EQ(j[2]["kind"], "frf");
 }
 
@@ -117,7 +117,7 @@ TEST(CliBatch, SummaryCsvNamesTheError) {
   EXPECT_TRUE(rows[0].starts_with(
       "file,kind,natural_frequency_hz,natural_frequency_hz_std,damping_ratio,"));
   EXPECT_TRUE(has(rows[1], ",ok,"));
-  EXPECT_TRUE(has(rows[2], ",error,") && has(rows[2], "bad_nan.csv:52:2")) << rows[2];
+  EXPECT_TRUE(has(rows[2], ",error,") && has(rows[2], "bad_text.csv:3:2")) << rows[2];
   EXPECT_TRUE(has(rows[3], ",frf,") && has(rows[3], ",ok,"));
 }
 
@@ -176,9 +176,10 @@ TEST(CliBatch, DirectoryWithTrailingSlashMeansEveryRecordInIt) {
     ++svgs;
   EXPECT_EQ(svgs, 2u);
   EXPECT_FALSE(has(html, "<script"));
-  // Without the slash a directory is not a record, as before.
+  // Without the slash the directory means the same (issue 23 item 3).
   const CliRun plain = run_cli({(d.path / "in").string()});
-  EXPECT_EQ(plain.exit_code, 3);
+  EXPECT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(lines_of(plain.out), lines) << plain.out;
   // A directory without records.
   fs::create_directories(d.path / "empty");
   const CliRun empty = run_cli({(d.path / "empty").string() + "/"});

@@ -114,7 +114,6 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Refusal{"bad_empty.csv", 4, "empty", ":"},
                       Refusal{"bad_header_only.csv", 4, "no data", ":"},
                       Refusal{"bad_text.csv", 4, "abc", ":3:2:"},
-                      Refusal{"bad_nan.csv", 4, "non-finite", ":52:2:"},
                       Refusal{"bad_time_backwards.csv", 4, "increas", ":72:"},
                       Refusal{"bad_too_short.csv", 4, "too few rows", ":"},
                       Refusal{"bad_ragged.csv", 4, "field", ":3:"},

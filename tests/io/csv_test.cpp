@@ -766,16 +766,21 @@ TEST(CsvErrors, BadCells) {
   EXPECT_THAT(e.message, HasSubstr("\"abc\""));
   EXPECT_EQ(e.to_string(), "mem.csv:3:2: not a number: \"abc\"");
 
-  for (const char* cell : {"nan", "NaN", "inf", "-Infinity"}) {
+  for (const char* cell : {"inf", "-Infinity"}) {
     e = parse_fail(std::string("t,x\n0,1\n# c\n") + cell + ",2\n");
     EXPECT_EQ(e.line, 4u) << cell;
     EXPECT_EQ(e.column, 1u) << cell;
     EXPECT_THAT(e.message, HasSubstr("non-finite value")) << cell;
   }
-  e = parse_fail("t,x,y\n0,1,2\n1,,2\n");
-  EXPECT_EQ(e.line, 3u);
-  EXPECT_EQ(e.column, 2u);
-  EXPECT_THAT(e.message, HasSubstr("empty cell"));
+  // NaN and empty cells are gaps (issue 23): kept as NaN, counted, the first one located.
+  for (const char* cell : {"nan", "NaN", "", "N/A"}) {
+    const Table t = parse_ok(std::string("t,x,y\n0,1,2\n# c\n1,") + cell + ",2\n2,3,4\n");
+    ASSERT_EQ(t.rows(), 3u) << cell;
+    EXPECT_TRUE(std::isnan(t.columns[1][1])) << cell;
+    EXPECT_EQ(t.gap_cells, 1u) << cell;
+    EXPECT_EQ(t.first_gap_line, 4u) << cell;
+    EXPECT_EQ(t.first_gap_column, 2u) << cell;
+  }
   e = parse_fail("t;x\n0;1,5\n1;1.5,5\n");  // decimal comma and point in one cell
   EXPECT_EQ(e.line, 3u);
   EXPECT_EQ(e.column, 2u);
@@ -809,7 +814,7 @@ TEST(CsvErrors, BinaryData) {
   const std::string cases[] = {
       std::string("\0\x01\x02garbage\0\n\a\b", 14),  // NUL bytes
       "t,x\n0,1\n1,\x07\x08\n",                      // control characters in a row
-      "t\xff\xfe,x\n0,1\n",                          // invalid UTF-8 in the header
+      "t\x81\x8d,x\n0,1\n",  // neither UTF-8 nor Windows-1252 in the header (0x81, 0x8D unassigned)
       "t,x\n0,1\n# \xc3\x28 bad\n1,2\n",             // invalid UTF-8 in a comment
       "t,x\n0,1\n1,2\xc0\xaf\n",                     // overlong encoding in a row
   };
@@ -970,7 +975,6 @@ TEST(CsvShared, BadCasesAreRefusedWithTheRightLocation) {
       {"bad_empty.csv", ErrorCode::kMalformedInput, 0, 0, "file is empty"},
       {"bad_header_only.csv", ErrorCode::kMalformedInput, 1, 0, "no data rows"},
       {"bad_text.csv", ErrorCode::kMalformedInput, 3, 2, "\"abc\""},
-      {"bad_nan.csv", ErrorCode::kMalformedInput, 52, 2, "non-finite value"},
       {"bad_time_backwards.csv", ErrorCode::kMalformedInput, 72, 1, "not strictly increasing"},
       {"bad_too_short.csv", ErrorCode::kMalformedInput, 0, 0, "too few rows"},
       {"bad_ragged.csv", ErrorCode::kMalformedInput, 3, 0, "has 1 field, expected 2"},
@@ -995,7 +999,7 @@ TEST(CsvShared, EveryManifestBadCaseFailsToLoad) {
   for (const ManifestCase& c : read_manifest()) {
     if (c.expect != "refuse") continue;
     auto r = load_time_record(kCases / c.file);
-    if (c.name == "bad_flat") {
+    if (c.name == "bad_flat" || c.name == "bad_nan") {  // bad_nan: one gap (issue 23)
       EXPECT_TRUE(r) << r.error().to_string();
     } else if (c.name == "bad_frf_no_peak") {
       EXPECT_TRUE(read_csv(kCases / c.file));
@@ -1004,7 +1008,7 @@ TEST(CsvShared, EveryManifestBadCaseFailsToLoad) {
       ++refused;
     }
   }
-  EXPECT_EQ(refused, 9u);
+  EXPECT_EQ(refused, 8u);
 }
 
 }  // namespace

@@ -61,7 +61,7 @@ std::vector<std::string> lines_of(const std::string& s) {
   return out;
 }
 
-const std::vector<fs::path> kMixed{shared("cases/decay_03.csv"), shared("cases/bad_nan.csv"),
+const std::vector<fs::path> kMixed{shared("cases/decay_03.csv"), shared("cases/bad_text.csv"),
                                    shared("cases/frf_receptance.csv"), "/nonexistent/x.csv",
                                    shared("cases/decay_05.csv")};
 
@@ -199,7 +199,7 @@ TEST(Batch, SummaryCsvHasOneRowPerRecord) {
   EXPECT_NEAR(std::stod(f[4]), items[0].result->recommended.damping_ratio, 1e-9);
   // The bad rows name their error (quotes in the message doubled, the field quoted).
   EXPECT_NE(rows[2].find(",error,"), std::string::npos) << rows[2];
-  EXPECT_NE(rows[2].find("bad_nan.csv:52:2: non-finite value \"\"nan\"\""), std::string::npos)
+  EXPECT_NE(rows[2].find("bad_text.csv:3:2: not a number: \"\"abc\"\""), std::string::npos)
       << rows[2];
   EXPECT_NE(rows[4].find(",error,/nonexistent/x.csv: no such file"), std::string::npos) << rows[4];
 }
@@ -214,7 +214,7 @@ TEST(Batch, TableLinesAndJsonLines) {
   EXPECT_NE(ok.find("ok"), std::string::npos);
   const std::string bad = format_batch_line(items[1], w);
   EXPECT_NE(bad.find("error (exit 4): "), std::string::npos) << bad;
-  EXPECT_NE(bad.find("bad_nan.csv:52:2:"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("bad_text.csv:3:2:"), std::string::npos) << bad;
   // Columns line up with the header.
   EXPECT_EQ(format_batch_header(w).find("kind"), ok.find("free_decay"));
   const std::string j = batch_json_line(items[1]);

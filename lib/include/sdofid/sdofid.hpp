@@ -15,6 +15,7 @@
 #include "sdofid/fit/sweep.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
+#include "sdofid/io/gaps.hpp"
 #include "sdofid/io/uff.hpp"
 #include "sdofid/model/crlb.hpp"
 #include "sdofid/model/oscillator.hpp"

@@ -9,6 +9,9 @@
 // bytes per row seen so far, plus one 1 MiB read buffer.
 #include "sdofid/io/csv.hpp"
 
+#include "io/csv_head.hpp"
+#include "io/csv_text.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cerrno>
@@ -30,180 +33,8 @@ namespace {
 
 constexpr std::size_t kBlockBytes = std::size_t{1} << 20;     // read block
 constexpr std::size_t kMaxLineBytes = std::size_t{64} << 20;  // longer lines are refused
-constexpr std::size_t kDetectLines = 32;  // content lines looked at to detect the dialect
-constexpr std::string_view kBom = "\xEF\xBB\xBF";
+using namespace detail::csv;
 
-bool is_blank(char c) {
-  return c == ' ' || c == '\t';
-}
-
-std::string_view trim(std::string_view s) {
-  auto space = [](char c) {
-    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
-  };
-  while (!s.empty() && space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && space(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-char ascii_lower(char c) {
-  return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
-}
-
-bool iequals(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (ascii_lower(a[i]) != ascii_lower(b[i])) return false;
-  }
-  return true;
-}
-
-bool all_digits(std::string_view s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
-}
-
-// "abc" in double quotes, shortened when long.
-std::string quote(std::string_view s) {
-  constexpr std::size_t kMax = 40;
-  std::string out = "\"";
-  out += s.substr(0, kMax);
-  if (s.size() > kMax) out += "...";
-  out += '"';
-  return out;
-}
-
-std::string plural(std::size_t n, std::string_view word) {
-  std::string out = std::to_string(n) + " " + std::string(word);
-  if (n != 1) out += 's';
-  return out;
-}
-
-// True for printable UTF-8 text: no NUL or other control character besides tab,
-// CR and LF, and no malformed, overlong or surrogate UTF-8 sequence.
-bool is_text(std::string_view s) {
-  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
-  const auto* end = p + s.size();
-  while (p < end) {
-    const unsigned c = *p;
-    if (c < 0x80) {
-      if ((c < 0x20 && c != '\t' && c != '\r' && c != '\n') || c == 0x7F) return false;
-      ++p;
-      continue;
-    }
-    std::size_t len = 0;
-    unsigned cp = 0, min = 0;
-    if ((c & 0xE0) == 0xC0) {
-      len = 2, cp = c & 0x1F, min = 0x80;
-    } else if ((c & 0xF0) == 0xE0) {
-      len = 3, cp = c & 0x0F, min = 0x800;
-    } else if ((c & 0xF8) == 0xF0) {
-      len = 4, cp = c & 0x07, min = 0x10000;
-    } else {
-      return false;
-    }
-    if (static_cast<std::size_t>(end - p) < len) return false;
-    for (std::size_t i = 1; i < len; ++i) {
-      if ((p[i] & 0xC0) != 0x80) return false;
-      cp = (cp << 6) | (p[i] & 0x3F);
-    }
-    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
-    p += len;
-  }
-  return true;
-}
-
-// ---------------------------------------------------------------------------
-// Fields and numbers
-
-struct Field {
-  std::string_view text;  // trimmed; inside the quotes when quoted ("" still doubled)
-  bool quoted = false;
-};
-
-// Splits one line (no terminator) into fields and calls sink(Field) for each.
-// delim ' ' means runs of blanks; otherwise fields are trimmed of blanks. A
-// field may be double-quoted (the delimiter is then allowed inside). Returns
-// the count.
-template <class Sink>
-std::size_t split_fields(std::string_view line, char delim, Sink&& sink) {
-  const std::size_t size = line.size();
-  std::size_t i = 0, count = 0;
-  // Reads a quoted field starting at line[i] == '"'; returns the index after
-  // the closing quote.
-  auto read_quoted = [&](std::size_t at, Field& f) {
-    std::size_t j = at + 1;
-    while (true) {
-      j = line.find('"', j);
-      if (j == std::string_view::npos) {  // unterminated: the rest of the line
-        f.text = line.substr(at + 1);
-        f.quoted = true;
-        return size;
-      }
-      if (j + 1 < size && line[j + 1] == '"') {
-        j += 2;
-        continue;
-      }
-      f.text = line.substr(at + 1, j - at - 1);
-      f.quoted = true;
-      return j + 1;
-    }
-  };
-  if (delim == ' ') {
-    while (true) {
-      while (i < size && is_blank(line[i])) ++i;
-      if (i == size) break;
-      Field f;
-      if (line[i] == '"') {
-        const std::size_t start = i;
-        i = read_quoted(i, f);
-        if (i < size && !is_blank(line[i])) {  // text glued to the closing quote: not quoted
-          while (i < size && !is_blank(line[i])) ++i;
-          f.text = line.substr(start, i - start);
-          f.quoted = false;
-        }
-      } else {
-        const std::size_t start = i;
-        while (i < size && !is_blank(line[i])) ++i;
-        f.text = line.substr(start, i - start);
-      }
-      sink(f);
-      ++count;
-    }
-    return count;
-  }
-  while (true) {
-    const std::size_t start = i;
-    while (i < size && is_blank(line[i])) ++i;
-    Field f;
-    std::size_t d;
-    if (i < size && line[i] == '"') {
-      std::size_t after = read_quoted(i, f);
-      d = std::min(line.find(delim, after), size);
-      if (!trim(line.substr(after, d - after)).empty()) {  // text after the closing quote
-        f.text = trim(line.substr(start, d - start));
-        f.quoted = false;
-      }
-    } else {
-      d = std::min(line.find(delim, i), size);
-      f.text = trim(line.substr(start, d - start));
-    }
-    sink(f);
-    ++count;
-    if (d >= size) break;
-    i = d + 1;
-  }
-  return count;
-}
-
-std::string unquote(const Field& f) {
-  std::string out;
-  out.reserve(f.text.size());
-  for (std::size_t i = 0; i < f.text.size(); ++i) {
-    out += f.text[i];
-    if (f.quoted && f.text[i] == '"' && i + 1 < f.text.size() && f.text[i + 1] == '"') ++i;
-  }
-  return std::string(trim(out));
-}
 
 // The usual cell of a measurement file, [-]digits[.digits][e[+-]digits] with a mantissa of at
 // most 2^53 and a decimal exponent within +-22, is m / 10^k or m * 10^k of two exactly
@@ -317,50 +148,9 @@ inline const char* parse_short_decimal(const char* p, char mark, double& out) {
   return p;
 }
 
-enum class Cell { kOk, kEmpty, kNotNumber, kNonFinite, kOutOfRange };
-
-// One cell to a double: std::from_chars over the whole (trimmed) text, an
-// optional leading '+', and with decimal_comma a ',' as the decimal mark.
-Cell parse_cell(std::string_view s, bool decimal_comma, double& out) {
-  if (s.empty()) return Cell::kEmpty;
-  if (s.front() == '+') {
-    s.remove_prefix(1);
-    if (s.empty() || s.front() == '+' || s.front() == '-') return Cell::kNotNumber;
-  }
-  char buffer[128];
-  if (decimal_comma) {  // a '.' would be a thousands separator or a mix-up: refused
-    if (s.find('.') != std::string_view::npos || s.size() > sizeof buffer) return Cell::kNotNumber;
-    std::replace_copy(s.begin(), s.end(), buffer, ',', '.');
-    s = std::string_view(buffer, s.size());
-  }
-  double value = 0.0;
-  const char* end = s.data() + s.size();
-  const auto [ptr, ec] = std::from_chars(s.data(), end, value);
-  if (ptr != end) return Cell::kNotNumber;
-  if (ec == std::errc::result_out_of_range) return Cell::kOutOfRange;
-  if (ec != std::errc{}) return Cell::kNotNumber;
-  if (!std::isfinite(value)) return Cell::kNonFinite;
-  out = value;
-  return Cell::kOk;
-}
-
 // ---------------------------------------------------------------------------
 // Dialect detection
 
-struct Dialect {
-  char delimiter = ',';
-  bool decimal_comma = false;
-};
-
-std::size_t count_unquoted(std::string_view line, char c) {
-  std::size_t n = 0;
-  bool in_quotes = false;
-  for (char ch : line) {
-    if (ch == '"') in_quotes = !in_quotes;
-    n += (!in_quotes && ch == c);
-  }
-  return n;
-}
 
 std::optional<Error> check_options(const CsvOptions& options, const std::string& source) {
   const char d = options.delimiter;
@@ -377,90 +167,6 @@ std::optional<Error> check_options(const CsvOptions& options, const std::string&
   return std::nullopt;
 }
 
-// The delimiter and decimal mark from the first content lines of `head` (the
-// input from its first content line on, as far as it has been read; `complete`
-// when that is all of it). The options are valid (check_options).
-Dialect detect_dialect(std::string_view head, bool complete, const CsvOptions& options) {
-  std::vector<std::string_view> lines;
-  if (head.starts_with(kBom)) head.remove_prefix(kBom.size());
-  std::size_t pos = 0;
-  while (pos < head.size() && lines.size() < kDetectLines) {
-    const std::size_t nl = head.find('\n', pos);
-    // A last, cut-off line of a partial head would skew the counts: leave it
-    // out.
-    if (nl == std::string_view::npos && !complete && !lines.empty()) break;
-    const std::size_t stop = nl == std::string_view::npos ? head.size() : nl;
-    const std::string_view line = trim(head.substr(pos, stop - pos));
-    pos = stop + 1;
-    if (line.empty() || line.front() == '#' || !is_text(line)) continue;
-    lines.push_back(line);
-  }
-
-  Dialect d;
-  if (options.delimiter != '\0') {
-    d.delimiter = options.delimiter;
-  } else if (!lines.empty()) {
-    constexpr char kCandidates[] = {'\t', ';',
-                                    ','};  // by priority: ';' and tab are no decimal mark
-    char chosen = '\0';
-    for (char c : kCandidates) {  // the same count > 0 on every line
-      const std::size_t n0 = count_unquoted(lines[0], c);
-      if (n0 > 0 && std::all_of(lines.begin(), lines.end(),
-                                [&](std::string_view l) { return count_unquoted(l, c) == n0; })) {
-        chosen = c;
-        break;
-      }
-    }
-    auto blank_fields = [](std::string_view l) {
-      return split_fields(l, ' ', [](const Field&) {});
-    };
-    if (chosen == '\0') {  // the same number (> 1) of blank separated fields on every line
-      const std::size_t n0 = blank_fields(lines[0]);
-      if (n0 > 1 && std::all_of(lines.begin(), lines.end(),
-                                [&](std::string_view l) { return blank_fields(l) == n0; })) {
-        chosen = ' ';
-      }
-    }
-    if (chosen == '\0') {  // a ragged sample: the candidate found on most lines
-      std::size_t best = 0;
-      for (char c : kCandidates) {
-        const auto n = static_cast<std::size_t>(
-            std::count_if(lines.begin(), lines.end(),
-                          [&](std::string_view l) { return count_unquoted(l, c) > 0; }));
-        if (n > best) best = n, chosen = c;
-      }
-    }
-    if (chosen == '\0') {
-      chosen = std::any_of(lines.begin(), lines.end(),
-                           [&](std::string_view l) { return blank_fields(l) > 1; })
-                   ? ' '
-                   : ',';
-    }
-    d.delimiter = chosen;
-  }
-
-  if (d.delimiter == ',') {
-    d.decimal_comma = false;
-  } else if (options.decimal_comma) {
-    d.decimal_comma = *options.decimal_comma;
-  } else {
-    // A decimal comma when some cell is a number only with one and no cell is a
-    // number with a decimal point (both: refused later as not a number).
-    bool comma = false, point = false;
-    for (std::string_view line : lines) {
-      split_fields(line, d.delimiter, [&](const Field& f) {
-        double v;
-        if (f.text.find(',') != std::string_view::npos) {
-          comma = comma || parse_cell(f.text, true, v) == Cell::kOk;
-        } else if (f.text.find('.') != std::string_view::npos) {
-          point = point || parse_cell(f.text, false, v) == Cell::kOk;
-        }
-      });
-    }
-    d.decimal_comma = comma && !point;
-  }
-  return d;
-}
 
 // A NUL byte in the first block: binary data, refused before any line is looked
 // for.
@@ -477,19 +183,23 @@ std::optional<Error> check_binary_head(std::string_view head, const std::string&
 
 class Parser {
  public:
-  Parser(std::string source, const CsvOptions& options, std::size_t total_bytes)
-      : options_(options), total_bytes_(total_bytes) {
+  // `plan`: what the head of the input says (analyse_head over head_window).
+  Parser(std::string source, const CsvOptions& options, std::size_t total_bytes,
+         const HeadPlan& plan)
+      : options_(options), plan_(plan), total_bytes_(total_bytes) {
     table_.source = std::move(source);
+    if (plan_.data_line > 0) adopt_plan();
   }
 
   // Parses [begin, end): whole lines, except that the last piece of the input
   // (`last`) may end without a line feed.
   std::optional<Error> feed(const char* begin, const char* end, bool last) {
     last_feed_ = last;
+    feed_begin_ = begin;
     const char* p = begin;
     while (p < end) {
       if (state_ == State::kData) {
-        if (rows_ == row_capacity_) grow(bytes_done_ + static_cast<std::size_t>(p - begin));
+        if (rows_ == row_capacity_) grow(offset(p));
         if (const char* q = fast_rows(p, end); q != p) {
           p = q;
           continue;
@@ -498,14 +208,9 @@ class Parser {
       const char* nl =
           static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
       const char* stop = nl ? nl : end;
-      if (state_ == State::kData && rows_ == row_capacity_) {
-        grow(bytes_done_ + static_cast<std::size_t>(p - begin));
-      }
+      if (state_ == State::kData && rows_ == row_capacity_) grow(offset(p));
       ++line_;
-      const std::string_view line(p, static_cast<std::size_t>(stop - p));
-      if (auto e = slow_line(line, std::string_view(p, static_cast<std::size_t>(end - p)))) {
-        return e;
-      }
+      if (auto e = slow_line(std::string_view(p, static_cast<std::size_t>(stop - p)))) return e;
       p = nl ? nl + 1 : end;
     }
     bytes_done_ += static_cast<std::size_t>(end - begin);
@@ -517,7 +222,7 @@ class Parser {
   [[nodiscard]] std::size_t next_line() const { return line_ + 1; }
 
   Expected<Table> finish() {
-    if (state_ == State::kStart) {
+    if (state_ != State::kData) {
       if (bytes_done_ == 0)
         return make_error(ErrorCode::kMalformedInput, "file is empty", table_.source);
       return make_error(ErrorCode::kMalformedInput, "no data rows (only blank or comment lines)",
@@ -534,10 +239,44 @@ class Parser {
   }
 
  private:
-  enum class State { kStart, kData };
+  // kStart: no plan, waiting for the first content line; kPreamble: lines before the plan's
+  // first data row; kData: the rows.
+  enum class State { kStart, kPreamble, kData };
+
+  std::size_t offset(const char* p) const {
+    return bytes_done_ + static_cast<std::size_t>(p - feed_begin_);
+  }
 
   Error error(std::string message, std::size_t line, std::size_t column = 0) const {
     return Error{ErrorCode::kMalformedInput, std::move(message), table_.source, line, column};
+  }
+
+  // The head found the data: the dialect, columns, names and units from it.
+  void adopt_plan() {
+    table_.delimiter = plan_.dialect.delimiter;
+    table_.decimal_comma = plan_.dialect.decimal_comma;
+    table_.trailing_delimiter = plan_.trailing_delimiter;
+    table_.stated_sample_rate_hz = plan_.sample_rate_hz;
+    table_.has_header = plan_.header_line > 0;
+    header_line_ = plan_.header_line;
+    const std::size_t first = plan_.header_line > 0 ? plan_.header_line : plan_.data_line;
+    table_.preamble_lines = first - 1;
+    set_columns(plan_.columns);
+    for (std::size_t c = 0; c < ncols_; ++c) {
+      std::string name = c < plan_.names.size() ? plan_.names[c] : std::string{};
+      table_.names[c] = name.empty() ? "column " + std::to_string(c + 1) : std::move(name);
+      if (c < plan_.units.size()) table_.units[c] = plan_.units[c];
+    }
+    state_ = State::kPreamble;
+  }
+
+  void set_columns(std::size_t n) {
+    ncols_ = n;
+    table_.columns.resize(n);
+    table_.names.resize(n);
+    table_.units.resize(n);
+    table_.datetime.assign(n, false);
+    datetime_base_.assign(n, std::nullopt);
   }
 
   // Reserves every column for the rows the whole input will probably hold, from
@@ -582,6 +321,54 @@ class Parser {
     rows_ += count;
   }
 
+  // One number of a fast row at p (blanks before it skipped by the caller); the end of it, or
+  // nullptr when the cell is not for the fast path.
+  template <bool kDecimalComma>
+  const char* fast_cell(const char* p, const char* end, double& v) const {
+    // Far enough from the end of the input for the 8-byte loads: the short-number path.
+    if (end - p >= 32) {
+      if (const char* q = parse_short_decimal(p, kDecimalComma ? ',' : '.', v)) return q;
+    }
+    if constexpr (kDecimalComma) {  // the cell with '.' for ',' into a small buffer
+      char buffer[64];
+      std::size_t n = 0;
+      const char* q = p;
+      for (; q < end && n < sizeof buffer; ++q) {
+        const char ch = *q;
+        if (ch == table_.delimiter || ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' ||
+            ch == '.')
+          break;
+        buffer[n++] = ch == ',' ? '.' : ch;
+      }
+      if (n == 0 || n == sizeof buffer || (q < end && *q == '.')) return nullptr;
+      if (parse_simple_decimal(p, q, ',', v) != q) {
+        const auto [r, ec] = std::from_chars(buffer, buffer + n, v);
+        if (ec != std::errc{} || r != buffer + n || !std::isfinite(v)) return nullptr;
+      }
+      return q;
+    } else {
+      if (const char* q = parse_simple_decimal(p, end, '.', v)) return q;
+      const auto [r, ec] = std::from_chars(p, end, v);
+      if (ec != std::errc{} || !std::isfinite(v)) return nullptr;
+      return r;
+    }
+  }
+
+  // After the last cell of a fast row: a trailing delimiter, blanks, an optional CR, then a LF
+  // or the end of the input. The start of the next line, or nullptr.
+  template <bool kBlankSeparated>
+  const char* fast_row_end(const char* p, const char* end) const {
+    if constexpr (kBlankSeparated) {
+      while (p < end && is_blank(*p)) ++p;
+    } else if (p < end && *p == table_.delimiter) {  // a trailing delimiter
+      ++p;
+      while (p < end && is_blank(*p)) ++p;
+    }
+    if (p < end && *p == '\r') ++p;
+    if (p == end) return p;
+    return *p == '\n' ? p + 1 : nullptr;
+  }
+
   // The common case, straight from the buffer: ncols numbers separated by the
   // delimiter (blanks around them allowed), then an optional CR and a LF (or
   // the end of the input). On anything else, nothing is kept and the slow path
@@ -589,65 +376,31 @@ class Parser {
   template <bool kBlankSeparated, bool kDecimalComma>
   bool fast_row(const char*& pos, const char* end) {
     const char* p = pos;
-    const char delim = table_.delimiter;
     std::size_t c = 0;
     for (; c < ncols_; ++c) {
-      if constexpr (kBlankSeparated) {
-        while (p < end && is_blank(*p)) ++p;
-      } else {
-        while (p < end && *p == ' ') ++p;
-      }
+      while (p < end && (*p == ' ' || (kBlankSeparated && *p == '\t'))) ++p;
       if (p < end && *p == '+') {
         ++p;
         if (p < end && *p == '-') break;
       }
       double v;
-      // Far enough from the end of the input for the 8-byte loads: the short-number path.
-      if (const char* q =
-              end - p >= 32 ? parse_short_decimal(p, kDecimalComma ? ',' : '.', v) : nullptr;
-          q != nullptr) {
-        p = q;
-      } else if constexpr (kDecimalComma) {  // the cell with '.' for ',' into a small buffer
-        char buffer[64];
-        std::size_t n = 0;
-        const char* q = p;
-        for (; q < end && n < sizeof buffer; ++q) {
-          const char ch = *q;
-          if (ch == delim || ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' || ch == '.')
-            break;
-          buffer[n++] = ch == ',' ? '.' : ch;
-        }
-        if (n == 0 || n == sizeof buffer || (q < end && *q == '.')) break;
-        if (parse_simple_decimal(p, q, ',', v) != q) {
-          const auto [r, ec] = std::from_chars(buffer, buffer + n, v);
-          if (ec != std::errc{} || r != buffer + n || !std::isfinite(v)) break;
-        }
-        p = q;
-      } else if (const char* q = parse_simple_decimal(p, end, '.', v); q != nullptr) {
-        p = q;
-      } else {
-        const auto [r, ec] = std::from_chars(p, end, v);
-        if (ec != std::errc{} || !std::isfinite(v)) break;
-        p = r;
-      }
+      const char* q = fast_cell<kDecimalComma>(p, end, v);
+      if (q == nullptr) break;
+      p = q;
       if constexpr (kBlankSeparated) {
         if (c + 1 < ncols_ && (p == end || !is_blank(*p))) break;
       } else {
         while (p < end && *p == ' ') ++p;
         if (c + 1 < ncols_) {
-          if (p == end || *p != delim) break;
+          if (p == end || *p != table_.delimiter) break;
           ++p;
         }
       }
       table_.columns[c].push_back(v);
     }
     if (c == ncols_) {
-      if constexpr (kBlankSeparated) {
-        while (p < end && is_blank(*p)) ++p;
-      }
-      if (p < end && *p == '\r') ++p;
-      if (p == end || *p == '\n') {
-        pos = p == end ? p : p + 1;
+      if (const char* next = fast_row_end<kBlankSeparated>(p, end)) {
+        pos = next;
         return true;
       }
     }
@@ -706,86 +459,130 @@ class Parser {
     return table_.decimal_comma ? fast_rows<false, true>(p, end) : fast_rows<false, false>(p, end);
   }
 
-  // Any line, with the checks and messages; line_ is its number, `rest` the
-  // input from it to the end of this feed.
-  std::optional<Error> slow_line(std::string_view line, std::string_view rest) {
+  // Any line, with the checks and messages; line_ is its number.
+  std::optional<Error> slow_line(std::string_view line) {
     if (line.size() > kMaxLineBytes) {
       return error("line is longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB", line_);
     }
     if (line_ == 1 && line.starts_with(kBom)) line.remove_prefix(kBom.size());
+    if (state_ == State::kPreamble && line_ < plan_.data_line) {
+      // The preamble, header and units rows (read by the head analysis): any text encoding.
+      if (!to_utf8(line)) return error("binary data, not a text table", line_);
+      return std::nullopt;
+    }
     if (!is_text(line)) return error("binary data, not a text table", line_);
     const std::string_view text = trim(line);
-    if (text.empty() || text.front() == '#') return std::nullopt;
-    if (state_ == State::kStart) return first_line(text, rest);
+    if (text.empty() || is_comment(text, table_.delimiter)) return std::nullopt;
+    if (state_ == State::kStart) return first_line(text);
+    if (state_ == State::kPreamble) {
+      state_ = State::kData;
+      grow(0);
+    }
     return data_row(text);
   }
 
-  // The first content line: the dialect from it and the lines that follow, and
-  // a header when any field is not a number.
-  std::optional<Error> first_line(std::string_view text, std::string_view rest) {
-    const Dialect dialect = detect_dialect(rest, last_feed_, options_);
-    table_.delimiter = dialect.delimiter;
-    table_.decimal_comma = dialect.decimal_comma;
+  // The first content line when the head found no data row: the dialect from the head, and a
+  // header when any field is not a number.
+  std::optional<Error> first_line(std::string_view text) {
+    table_.delimiter = plan_.dialect.delimiter;
+    table_.decimal_comma = plan_.dialect.decimal_comma;
     bool header = false;
-    std::size_t n = split_fields(text, table_.delimiter, [&](const Field& f) {
+    const std::size_t n = split_fields(text, table_.delimiter, [&](const Field& f) {
       double v;
       header = header || parse_cell(f.text, table_.decimal_comma, v) == Cell::kNotNumber;
     });
-    ncols_ = n;
-    table_.columns.resize(n);
-    table_.names.reserve(n);
+    set_columns(n);
     state_ = State::kData;
     if (header) {
       table_.has_header = true;
       header_line_ = line_;
+      std::size_t c = 0;
       split_fields(text, table_.delimiter, [&](const Field& f) {
         std::string name = unquote(f);
-        if (name.empty()) name = "column " + std::to_string(table_.names.size() + 1);
-        table_.names.push_back(std::move(name));
+        table_.names[c] = name.empty() ? "column " + std::to_string(c + 1) : std::move(name);
+        ++c;
       });
       return std::nullopt;
     }
-    for (std::size_t c = 0; c < n; ++c) table_.names.push_back("column " + std::to_string(c + 1));
+    for (std::size_t c = 0; c < n; ++c) table_.names[c] = "column " + std::to_string(c + 1);
     grow(0);
     return data_row(text);
   }
 
+  // A gap (NaN) in column c of the current line.
+  void note_gap(std::size_t c) {
+    if (table_.gap_cells++ == 0) {
+      table_.first_gap_line = line_;
+      table_.first_gap_column = c + 1;
+    }
+  }
+
+  // A date-time cell of column c: seconds from the column's first whole second.
+  void take_datetime(std::size_t c, const DateTime& dt, double& v) {
+    if (!datetime_base_[c]) datetime_base_[c] = dt.seconds;
+    table_.datetime[c] = true;
+    v = static_cast<double>(dt.seconds - *datetime_base_[c]) + dt.fraction;
+  }
+
+  // One cell of a slow row into column c, or the error that refuses it.
+  std::optional<Error> take_cell(const Field& f, std::size_t c) {
+    double v = 0.0;
+    switch (parse_cell(f.text, table_.decimal_comma, v)) {
+      case Cell::kOk:
+        break;
+      case Cell::kEmpty:
+        v = std::numeric_limits<double>::quiet_NaN();
+        note_gap(c);
+        break;
+      case Cell::kNotNumber:
+        if (const auto dt = f.quoted ? std::nullopt : parse_datetime(f.text)) {
+          take_datetime(c, *dt, v);
+          break;
+        }
+        if (!is_gap_text(f.text)) return error("not a number: " + quote(f.text), line_, c + 1);
+        v = std::numeric_limits<double>::quiet_NaN();
+        note_gap(c);
+        break;
+      case Cell::kNonFinite:  // NaN is a gap, an infinity an error
+        if (!is_gap_text(f.text)) return error("non-finite value " + quote(f.text), line_, c + 1);
+        v = std::numeric_limits<double>::quiet_NaN();
+        note_gap(c);
+        break;
+      case Cell::kOutOfRange:
+        return error("number out of the range of a double: " + quote(f.text), line_, c + 1);
+    }
+    table_.columns[c].push_back(v);
+    return std::nullopt;
+  }
+
   std::optional<Error> data_row(std::string_view text) {
-    const std::size_t n = split_fields(text, table_.delimiter, [](const Field&) {});
-    if (n != ncols_) {
+    bool trailing_empty = false;
+    const std::size_t n = split_fields(text, table_.delimiter, [&](const Field& f) {
+      trailing_empty = f.text.empty() && !f.quoted;
+    });
+    const bool trailing = n == ncols_ + 1 && trailing_empty && table_.delimiter != ' ';
+    if (n != ncols_ && !trailing) {
       return error("has " + plural(n, "field") + ", expected " + std::to_string(ncols_), line_);
     }
     std::optional<Error> failure;
     std::size_t c = 0;
     split_fields(text, table_.delimiter, [&](const Field& f) {
-      if (failure) return;
-      double v = 0.0;
-      switch (parse_cell(f.text, table_.decimal_comma, v)) {
-        case Cell::kOk:
-          table_.columns[c].push_back(v);
-          break;
-        case Cell::kEmpty:
-          failure = error("empty cell", line_, c + 1);
-          break;
-        case Cell::kNotNumber:
-          failure = error("not a number: " + quote(f.text), line_, c + 1);
-          break;
-        case Cell::kNonFinite:
-          failure = error("non-finite value " + quote(f.text), line_, c + 1);
-          break;
-        case Cell::kOutOfRange:
-          failure = error("number out of the range of a double: " + quote(f.text), line_, c + 1);
-          break;
-      }
+      if (failure || c == ncols_) return;
+      failure = take_cell(f, c);
       ++c;
     });
-    if (failure) return failure;
+    if (failure) {
+      for (std::size_t k = 0; k + 1 < c; ++k) table_.columns[k].pop_back();
+      return failure;
+    }
     record_rows(line_);
     return std::nullopt;
   }
 
   CsvOptions options_;
+  HeadPlan plan_;
   bool last_feed_ = false;
+  const char* feed_begin_ = nullptr;
   Table table_;
   State state_ = State::kStart;
   std::size_t ncols_ = 0;
@@ -796,6 +593,7 @@ class Parser {
   std::size_t last_row_line_ = 0;
   std::size_t bytes_done_ = 0;   // bytes of the earlier feeds
   std::size_t total_bytes_ = 0;  // size of the whole input, 0 when unknown
+  std::vector<std::optional<std::int64_t>> datetime_base_;  // per column
 };
 
 std::unexpected<Error> out_of_memory(const std::string& source) {
@@ -920,6 +718,270 @@ const TimeUnit* find_time_unit(std::string_view unit) {
   return nullptr;
 }
 
+
+// Text in memory (UTF-8 or a single-byte code page), after the options were checked.
+Expected<Table> parse_text(std::string_view text, const std::string& name,
+                           const CsvOptions& options) {
+  if (auto e = check_binary_head(text.substr(0, std::min(text.size(), kBlockBytes)), name)) {
+    return std::unexpected(*e);
+  }
+  const std::string_view window = head_window(text, true);
+  Parser parser(name, options, text.size(),
+                analyse_head(window, window.size() == text.size(), options));
+  if (auto e = parser.feed(text.data(), text.data() + text.size(), true)) {
+    return std::unexpected(*e);
+  }
+  return parser.finish();
+}
+
+using FilePtr = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
+
+Expected<FilePtr> open_file(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    return make_error(ErrorCode::kIo, "cannot open file: " + ec.message(), name);
+  }
+  if (!std::filesystem::exists(status)) {
+    return make_error(ErrorCode::kIo, "cannot open file: no such file", name);
+  }
+  if (std::filesystem::is_directory(status)) {
+    return make_error(ErrorCode::kIo, "cannot read: is a directory, not a file", name);
+  }
+  FilePtr file(std::fopen(name.c_str(), "rb"), &std::fclose);
+  if (!file) {
+    return make_error(ErrorCode::kIo, std::string("cannot open file: ") + std::strerror(errno),
+                      name);
+  }
+  return file;
+}
+
+// Reads up to `want` bytes (fewer only at the end of the file); false on a read error.
+bool read_fully(std::FILE* file, char* to, std::size_t want, std::size_t& got) {
+  got = 0;
+  errno = 0;
+  while (got < want) {
+    const std::size_t n = std::fread(to + got, 1, want - got, file);
+    if (n == 0) return !std::ferror(file);
+    got += n;
+  }
+  return true;
+}
+
+std::unexpected<Error> read_error(const std::string& name) {
+  return make_error(ErrorCode::kIo,
+                    std::string("cannot read file: ") + (errno ? std::strerror(errno) : "read error"),
+                    name);
+}
+
+// The rest of a file after its first `have` bytes in `head`, all in memory (UTF-16 input).
+Expected<std::string> read_all(std::FILE* file, std::string head, const std::string& name) {
+  char chunk[1 << 16];
+  std::size_t got = 0;
+  do {
+    if (!read_fully(file, chunk, sizeof chunk, got)) return read_error(name);
+    head.append(chunk, got);
+  } while (got == sizeof chunk);
+  return head;
+}
+
+// Streams an open file through the parser, one block at a time; `total` is its size (0 when
+// unknown). The head analysis sees the first block, as parse_csv does for the same bytes.
+Expected<Table> read_stream(std::FILE* file, const std::string& name, const CsvOptions& options,
+                            std::size_t total) {
+  std::size_t capacity = kBlockBytes;  // not zero-filled: every byte used is read first
+  auto buffer = std::make_unique_for_overwrite<char[]>(capacity);
+  std::size_t filled = 0;
+  if (!read_fully(file, buffer.get(), capacity, filled)) return read_error(name);
+  if (filled == 0) return make_error(ErrorCode::kMalformedInput, "file is empty", name);
+  const std::string_view first(buffer.get(), filled);
+  if (decode_utf16(first).is_utf16) {
+    auto all = read_all(file, std::string(first), name);
+    if (!all) return std::unexpected(std::move(all.error()));
+    return parse_csv(*all, name, options);
+  }
+  if (auto e = check_binary_head(first, name)) return std::unexpected(*e);
+  const bool complete = filled < capacity || filled == total;
+  const std::string_view window = head_window(first, complete);
+  Parser parser(name, options, total, analyse_head(window, complete && window.size() == filled,
+                                                   options));
+  std::size_t carry = 0;  // bytes of an unfinished line at the front of the buffer
+  while (true) {
+    std::size_t last = filled;  // just after the last line feed; the carry has none
+    while (last > carry && buffer[last - 1] != '\n') --last;
+    if (last > carry) {
+      if (auto e = parser.feed(buffer.get(), buffer.get() + last, false)) return std::unexpected(*e);
+      std::memmove(buffer.get(), buffer.get() + last, filled - last);
+      carry = filled - last;
+    } else {
+      carry = filled;
+    }
+    if (carry == capacity) {  // a line longer than the buffer: double it
+      if (capacity >= kMaxLineBytes) {
+        return make_error(ErrorCode::kMalformedInput,
+                          "line is longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB",
+                          name, parser.next_line());
+      }
+      auto bigger = std::make_unique_for_overwrite<char[]>(2 * capacity);
+      std::memcpy(bigger.get(), buffer.get(), carry);
+      buffer = std::move(bigger);
+      capacity *= 2;
+    }
+    std::size_t got = 0;
+    if (!read_fully(file, buffer.get() + carry, capacity - carry, got)) return read_error(name);
+    if (got == 0) break;  // end of file
+    filled = carry + got;
+  }
+  if (auto e = parser.feed(buffer.get(), buffer.get() + carry, true)) return std::unexpected(*e);
+  return parser.finish();
+}
+
+std::optional<Error> check_record_options(const TimeRecordOptions& options,
+                                          const std::string& source) {
+  if (!(options.max_jitter_samples >= 0.0)) {
+    return Error{ErrorCode::kInvalidArgument, "max_jitter_samples must be >= 0", source};
+  }
+  if (options.sample_rate_hz &&
+      !(std::isfinite(*options.sample_rate_hz) && *options.sample_rate_hz > 0.0)) {
+    return Error{ErrorCode::kInvalidArgument, "the sample rate must be a positive number of Hz",
+                 source};
+  }
+  return std::nullopt;
+}
+
+// Consecutive integers (each one more than the one before).
+bool counts_up(const std::vector<double>& v) {
+  if (v.size() < 2) return false;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!(v[i] == std::round(v[i])) || (i > 0 && v[i] != v[i - 1] + 1.0)) return false;
+  }
+  return true;
+}
+
+bool is_index_name(std::string_view name) {
+  std::string n = normalize_header(name);
+  std::replace(n.begin(), n.end(), '_', ' ');
+  static constexpr std::string_view kNames[] = {
+      "sample",    "samples",      "sample no",    "sample no.",  "sample number", "sample #",
+      "sample nr", "sample index", "index",        "idx",         "n",             "no",
+      "no.",       "nr",           "nr.",          "#",           "point",         "pt",
+      "row",       "record",       "i",            "count",       "counter",       "scan",
+      "scan number", "point no", "point number", "line"};
+  return std::find(std::begin(kNames), std::end(kNames), n) != std::end(kNames);
+}
+
+// Per column: a sample index (consecutive integers) named as one; in a headerless table of 3 or
+// more columns, a first column counting up from 0 or 1.
+std::vector<bool> index_columns(const Table& table) {
+  const std::size_t ncols = table.columns.size();
+  std::vector<bool> index(ncols, false);
+  for (std::size_t c = 0; c < ncols; ++c) {
+    const std::vector<double>& v = table.columns[c];
+    if (!counts_up(v)) continue;
+    if (table.has_header ? is_index_name(table.names[c])
+                         : (c == 0 && ncols >= 3 && (v[0] == 0.0 || v[0] == 1.0)))
+      index[c] = true;
+  }
+  return index;
+}
+
+struct TimeColumn {
+  std::size_t index;
+  double seconds_per_unit;
+};
+
+// The time unit a column's unit cell states ("s", "[ms]"), in seconds.
+std::optional<double> stated_time_unit(const Table& table, std::size_t c) {
+  if (c >= table.units.size() || table.units[c].empty()) return std::nullopt;
+  std::string u = normalize_header(table.units[c]);
+  if (u.size() >= 2 && (u.front() == '[' || u.front() == '(')) u = u.substr(1, u.size() - 2);
+  const TimeUnit* unit = find_time_unit(u);
+  return unit ? std::optional<double>(unit->seconds) : std::nullopt;
+}
+
+// The time column: by header name (its unit from the name or the units row), by a time unit
+// in the units row, a date-time column, or (headerless) a uniform first column.
+std::optional<TimeColumn> find_time_column(const Table& table, const std::vector<bool>& index,
+                                           double max_jitter_samples) {
+  const std::size_t ncols = table.columns.size();
+  for (std::size_t c = 0; c < ncols && table.has_header; ++c) {
+    if (index[c]) continue;
+    if (auto s = time_unit_to_seconds(table.names[c])) {
+      const bool datetime = c < table.datetime.size() && table.datetime[c];
+      return TimeColumn{c, datetime ? 1.0 : stated_time_unit(table, c).value_or(*s)};
+    }
+  }
+  for (std::size_t c = 0; c < ncols && table.has_header; ++c) {
+    if (auto s = stated_time_unit(table, c); s && !index[c]) return TimeColumn{c, *s};
+  }
+  for (std::size_t c = 0; c < ncols; ++c) {
+    if (c < table.datetime.size() && table.datetime[c]) return TimeColumn{c, 1.0};
+  }
+  if (table.has_header) return std::nullopt;
+  for (std::size_t c = 0; c < std::min<std::size_t>(ncols, 2); ++c) {
+    if (index[c]) continue;
+    if (ncols >= c + 2 && is_uniform_time(table.columns[c], max_jitter_samples)) {
+      return TimeColumn{c, 1.0};
+    }
+    break;
+  }
+  return std::nullopt;
+}
+
+// The time axis from column `tc`: every stamp present, strictly increasing, uniform within
+// max_jitter_samples; a date-time column counted from its first stamp.
+std::optional<Error> take_time_column(Table& table, const TimeColumn& tc,
+                                      const TimeRecordOptions& options, TimeRecord& record) {
+  std::vector<double>& t = table.columns[tc.index];
+  const std::size_t n = t.size(), column = tc.index + 1;
+  const std::string& source = table.source;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (std::isnan(t[i])) {
+      return Error{ErrorCode::kMalformedInput, "missing time stamp (an empty or NaN cell)", source,
+                   table.line_of_row(i), column};
+    }
+    if (i > 0 && !(t[i] > t[i - 1])) {
+      char text[96];
+      std::snprintf(text, sizeof text, "time is not strictly increasing: %.10g after %.10g", t[i],
+                    t[i - 1]);
+      return Error{ErrorCode::kMalformedInput, text, source, table.line_of_row(i), column};
+    }
+  }
+  if (tc.seconds_per_unit != 1.0) {
+    for (double& v : t) v *= tc.seconds_per_unit;
+  }
+  if (tc.index < table.datetime.size() && table.datetime[tc.index]) {
+    const double t0 = t[0];
+    for (double& v : t) v -= t0;
+  }
+  const double fs = static_cast<double>(n - 1) / (t.back() - t.front());
+  if (!std::isfinite(fs)) {
+    return Error{ErrorCode::kMalformedInput, "time span too short for a sample rate", source,
+                 table.line_of_row(n - 1), column};
+  }
+  const auto [jitter, worst] = max_jitter(t, fs);
+  if (jitter > options.max_jitter_samples) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "time stamps are not uniform: %.3g samples off the uniform grid of %.10g Hz "
+                  "(at most %.3g allowed)",
+                  jitter, fs, options.max_jitter_samples);
+    return Error{ErrorCode::kMalformedInput, text, source, table.line_of_row(worst), column};
+  }
+  if (options.sample_rate_hz && std::abs(fs / *options.sample_rate_hz - 1.0) > 0.01) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "the time column gives a sample rate of %.10g Hz, the given one is %.10g Hz "
+                  "(they must agree within 1 %%)",
+                  fs, *options.sample_rate_hz);
+    return Error{ErrorCode::kInvalidArgument, text, source};
+  }
+  record.time_s = std::move(t);
+  record.sample_rate_hz = fs;
+  record.max_time_jitter = jitter;
+  return std::nullopt;
+}
 }  // namespace
 
 // ---------------------------------------------------------------------------
@@ -938,14 +1000,11 @@ Expected<Table> parse_csv(std::string_view text, std::string_view source,
   const std::string name(source);
   try {
     if (auto e = check_options(options, name)) return std::unexpected(*e);
-    if (auto e = check_binary_head(text.substr(0, std::min(text.size(), kBlockBytes)), name)) {
-      return std::unexpected(*e);
+    if (const Utf16 u = decode_utf16(text); u.is_utf16) {
+      if (!u.text) return make_error(ErrorCode::kMalformedInput, "not valid UTF-16 text", name);
+      return parse_text(*u.text, name, options);
     }
-    Parser parser(name, options, text.size());
-    if (auto e = parser.feed(text.data(), text.data() + text.size(), true)) {
-      return std::unexpected(*e);
-    }
-    return parser.finish();
+    return parse_text(text, name, options);
   } catch (const std::bad_alloc&) {
     return out_of_memory(name);
   } catch (const std::exception& e) {
@@ -957,77 +1016,11 @@ Expected<Table> read_csv(const std::filesystem::path& path, const CsvOptions& op
   const std::string name = path.string();
   try {
     if (auto e = check_options(options, name)) return std::unexpected(*e);
+    auto file = open_file(path);
+    if (!file) return std::unexpected(std::move(file.error()));
     std::error_code ec;
-    const auto status = std::filesystem::status(path, ec);
-    if (ec && ec != std::errc::no_such_file_or_directory) {
-      return make_error(ErrorCode::kIo, "cannot open file: " + ec.message(), name);
-    }
-    if (!std::filesystem::exists(status)) {
-      return make_error(ErrorCode::kIo, "cannot open file: no such file", name);
-    }
-    if (std::filesystem::is_directory(status)) {
-      return make_error(ErrorCode::kIo, "cannot read: is a directory, not a file", name);
-    }
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(name.c_str(), "rb"),
-                                                         &std::fclose);
-    if (!file) {
-      return make_error(ErrorCode::kIo, std::string("cannot open file: ") + std::strerror(errno),
-                        name);
-    }
     const std::uintmax_t size = std::filesystem::file_size(path, ec);
-    const std::size_t total = ec ? 0 : static_cast<std::size_t>(size);
-
-    std::size_t capacity = kBlockBytes;  // not zero-filled: every byte used is read first
-    auto buffer = std::make_unique_for_overwrite<char[]>(capacity);
-    std::size_t carry = 0;  // bytes of an unfinished line at the front of the buffer
-    std::optional<Parser> parser;
-    while (true) {
-      if (carry == capacity) {  // a line longer than the buffer: double it
-        if (capacity >= kMaxLineBytes) {
-          return make_error(ErrorCode::kMalformedInput,
-                            "line is longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB",
-                            name, parser ? parser->next_line() : 1);
-        }
-        auto bigger = std::make_unique_for_overwrite<char[]>(2 * capacity);
-        std::memcpy(bigger.get(), buffer.get(), carry);
-        buffer = std::move(bigger);
-        capacity *= 2;
-      }
-      errno = 0;
-      const std::size_t got = std::fread(buffer.get() + carry, 1, capacity - carry, file.get());
-      if (got == 0) {
-        if (std::ferror(file.get())) {
-          return make_error(
-              ErrorCode::kIo,
-              std::string("cannot read file: ") + (errno ? std::strerror(errno) : "read error"),
-              name);
-        }
-        break;  // end of file
-      }
-      const std::size_t filled = carry + got;
-      if (!parser) {
-        if (auto e = check_binary_head(std::string_view(buffer.get(), filled), name)) {
-          return std::unexpected(*e);
-        }
-        parser.emplace(name, options, total);
-      }
-      std::size_t last = filled;  // just after the last line feed; the carry has none
-      while (last > carry && buffer[last - 1] != '\n') --last;
-      if (last == carry) {  // no complete line yet
-        carry = filled;
-        continue;
-      }
-      if (auto e = parser->feed(buffer.get(), buffer.get() + last, false)) {
-        return std::unexpected(*e);
-      }
-      std::memmove(buffer.get(), buffer.get() + last, filled - last);
-      carry = filled - last;
-    }
-    if (!parser) return make_error(ErrorCode::kMalformedInput, "file is empty", name);
-    if (auto e = parser->feed(buffer.get(), buffer.get() + carry, true)) {
-      return std::unexpected(*e);
-    }
-    return parser->finish();
+    return read_stream(file->get(), name, options, ec ? 0 : static_cast<std::size_t>(size));
   } catch (const std::bad_alloc&) {
     return out_of_memory(name);
   } catch (const std::exception& e) {
@@ -1116,16 +1109,8 @@ Expected<std::size_t> find_column(const Table& table, std::string_view name_or_i
 Expected<TimeRecord> to_time_record(Table table, const TimeRecordOptions& options) {
   const std::string source = table.source;
   try {
-    if (!(options.max_jitter_samples >= 0.0)) {
-      return make_error(ErrorCode::kInvalidArgument, "max_jitter_samples must be >= 0", source);
-    }
-    if (options.sample_rate_hz &&
-        !(std::isfinite(*options.sample_rate_hz) && *options.sample_rate_hz > 0.0)) {
-      return make_error(ErrorCode::kInvalidArgument,
-                        "the sample rate must be a positive number of Hz", source);
-    }
+    if (auto e = check_record_options(options, source)) return std::unexpected(*e);
     const std::size_t n = table.rows();
-    const std::size_t ncols = table.columns.size();
     const std::size_t min_rows = std::max<std::size_t>(2, options.min_samples);
     if (n < min_rows) {
       return make_error(ErrorCode::kMalformedInput,
@@ -1133,81 +1118,32 @@ Expected<TimeRecord> to_time_record(Table table, const TimeRecordOptions& option
                             std::to_string(min_rows) + " needed)",
                         source);
     }
-
-    // The time column: by header name, or the first column of a headerless
-    // table when it is strictly increasing and uniform.
-    std::optional<std::size_t> time_col;
-    double seconds_per_unit = 1.0;
-    if (table.has_header) {
-      for (std::size_t c = 0; c < ncols && !time_col; ++c) {
-        if (auto s = time_unit_to_seconds(table.names[c])) time_col = c, seconds_per_unit = *s;
-      }
-    } else if (ncols >= 2 && is_uniform_time(table.columns[0], options.max_jitter_samples)) {
-      time_col = 0;
-    }
-
+    const std::vector<bool> index = index_columns(table);
+    const std::optional<TimeColumn> time_col =
+        find_time_column(table, index, options.max_jitter_samples);
     TimeRecord record;
     record.source = source;
     if (!time_col) {
-      if (!options.sample_rate_hz) {
+      const std::optional<double> fs =
+          options.sample_rate_hz ? options.sample_rate_hz : table.stated_sample_rate_hz;
+      if (!fs) {
         return make_error(ErrorCode::kInvalidArgument,
                           "no time column (the columns are " + list_names(table.names) +
                               "); give the sample rate (--fs)",
                           source);
       }
-      const double fs = *options.sample_rate_hz;
       record.time_s.resize(n);
-      for (std::size_t i = 0; i < n; ++i) record.time_s[i] = static_cast<double>(i) / fs;
-      record.sample_rate_hz = fs;
+      for (std::size_t i = 0; i < n; ++i) record.time_s[i] = static_cast<double>(i) / *fs;
+      record.sample_rate_hz = *fs;
       record.time_from_sample_rate = true;
-    } else {
-      std::vector<double>& t = table.columns[*time_col];
-      const std::size_t column = *time_col + 1;
-      for (std::size_t i = 1; i < n; ++i) {
-        if (!(t[i] > t[i - 1])) {
-          char text[96];
-          std::snprintf(text, sizeof text, "time is not strictly increasing: %.10g after %.10g",
-                        t[i], t[i - 1]);
-          return make_error(ErrorCode::kMalformedInput, text, source, table.line_of_row(i), column);
-        }
-      }
-      if (seconds_per_unit != 1.0) {
-        for (double& v : t) v *= seconds_per_unit;
-      }
-      const double fs = static_cast<double>(n - 1) / (t.back() - t.front());
-      if (!std::isfinite(fs)) {
-        return make_error(ErrorCode::kMalformedInput, "time span too short for a sample rate",
-                          source, table.line_of_row(n - 1), column);
-      }
-      const auto [jitter, worst] = max_jitter(t, fs);
-      if (jitter > options.max_jitter_samples) {
-        char text[160];
-        std::snprintf(text, sizeof text,
-                      "time stamps are not uniform: %.3g samples off the "
-                      "uniform grid of %.10g Hz "
-                      "(at most %.3g allowed)",
-                      jitter, fs, options.max_jitter_samples);
-        return make_error(ErrorCode::kMalformedInput, text, source, table.line_of_row(worst),
-                          column);
-      }
-      if (options.sample_rate_hz && std::abs(fs / *options.sample_rate_hz - 1.0) > 0.01) {
-        char text[160];
-        std::snprintf(text, sizeof text,
-                      "the time column gives a sample rate of %.10g Hz, the "
-                      "given one is %.10g Hz "
-                      "(they must agree within 1 %%)",
-                      fs, *options.sample_rate_hz);
-        return make_error(ErrorCode::kInvalidArgument, text, source);
-      }
-      record.time_s = std::move(t);
-      record.sample_rate_hz = fs;
-      record.max_time_jitter = jitter;
+    } else if (auto e = take_time_column(table, *time_col, options, record)) {
+      return std::unexpected(*e);
     }
-
-    for (std::size_t c = 0; c < ncols; ++c) {
-      if (time_col && c == *time_col) continue;
-      record.channels.push_back(
-          Channel{std::move(table.names[c]), c + 1, std::move(table.columns[c])});
+    for (std::size_t c = 0; c < table.columns.size(); ++c) {
+      if ((time_col && c == time_col->index) || index[c]) continue;
+      Channel ch{std::move(table.names[c]), c + 1, std::move(table.columns[c]), {}};
+      if (c < table.units.size()) ch.unit = table.units[c];
+      record.channels.push_back(std::move(ch));
     }
     if (record.channels.empty()) {
       return make_error(ErrorCode::kMalformedInput, "no data column besides the time column",

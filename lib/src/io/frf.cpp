@@ -418,6 +418,10 @@ Expected<std::vector<FrfColumnInfo>> list_frf_columns(const Table& table) {
 }
 
 Expected<FrfRecord> to_frf_record(const Table& table, std::string_view column_spec) {
+  if (table.gap_cells > 0) {  // a spectral line has no neighbour in time to stand in for it
+    return make_error(ErrorCode::kMalformedInput, "empty or NaN cell in an FRF table",
+                      table.source, table.first_gap_line, table.first_gap_column);
+  }
   auto grouping = group_columns(table);
   if (!grouping) return std::unexpected(grouping.error());
   const auto& groups = grouping->groups;

@@ -194,7 +194,7 @@ Expected<Identification> identify_decay_data(std::span<const double> samples, do
     auto rec = uniform_record(samples.size(), sample_rate_hz, options.source);
     if (!rec) return std::unexpected(std::move(rec.error()));
     if (auto e = check_finite(samples, "samples", options.source)) return std::unexpected(*e);
-    rec->channels.push_back(Channel{options.name, 1, to_vector(samples)});
+    rec->channels.push_back(Channel{options.name, 1, to_vector(samples), {}});
     return decay(std::move(rec), options);
   });
 }
@@ -245,8 +245,8 @@ Expected<Identification> identify_sweep_data(std::span<const double> input,
     if (!rec) return std::unexpected(std::move(rec.error()));
     if (auto e = check_finite(input, "input", options.source)) return std::unexpected(*e);
     if (auto e = check_finite(output, "output", options.source)) return std::unexpected(*e);
-    rec->channels.push_back(Channel{options.input_name, 1, to_vector(input)});
-    rec->channels.push_back(Channel{options.output_name, 2, to_vector(output)});
+    rec->channels.push_back(Channel{options.input_name, 1, to_vector(input), {}});
+    rec->channels.push_back(Channel{options.output_name, 2, to_vector(output), {}});
     return sweep(std::move(rec), options);
   });
 }

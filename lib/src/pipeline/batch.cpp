@@ -20,6 +20,7 @@
 #include "io/file_kind.hpp"
 #include "output/format.hpp"
 #include "sdofid/io/csv.hpp"
+#include "sdofid/io/gaps.hpp"
 #include "sdofid/io/frf.hpp"
 #include "sdofid/output/report.hpp"
 #include "sdofid/fit/sweep.hpp"
@@ -212,7 +213,7 @@ PlotExtras load_plot_extras(const std::filesystem::path& path, const FileOptions
         rec = to_time_record(*fn, path.string());
       } else {
         rec = load_time_record(path, to);
-        if (!rec) return ex;
+        if (!rec || !bridge_gaps(*rec)) return ex;
         auto c = select_channel(*rec, o.column.empty() ? channel_spec(id.channel) : o.column);
         if (!c) return ex;
         ch = *c;
@@ -224,7 +225,7 @@ PlotExtras load_plot_extras(const std::filesystem::path& path, const FileOptions
       const auto arrow = id.channel.find(" -> ");
       if (arrow == std::string::npos) return ex;
       auto rec = load_time_record(path, to);
-      if (!rec) return ex;
+      if (!rec || !bridge_gaps(*rec)) return ex;
       auto in = select_channel(*rec, channel_spec(id.channel.substr(0, arrow)));
       auto out = select_channel(*rec, channel_spec(id.channel.substr(arrow + 4)));
       if (!in || !out) return ex;
@@ -261,9 +262,13 @@ Expected<std::vector<std::filesystem::path>> list_records(const std::filesystem:
 
 int batch_exit_code(std::span<const BatchItem> items) {
   int worst = 0;
-  for (const BatchItem& it : items)
-    if (!it.result)
+  for (const BatchItem& it : items) {
+    if (!it.result) {
       worst = std::max(worst, static_cast<int>(exit_code_for(it.result.error().code)));
+    } else if (it.result->status == Status::kSuspect) {
+      worst = std::max(worst, static_cast<int>(ExitCode::kSuspect));
+    }
+  }
   return worst;
 }
 

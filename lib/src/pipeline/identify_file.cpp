@@ -4,6 +4,7 @@
 #include "io/file_kind.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
+#include "sdofid/io/gaps.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/io/uff.hpp"
 
@@ -42,6 +43,60 @@ Expected<Identification> from_uff(const std::filesystem::path& path, const FileO
   return identify_frf(*frf, o.identify);
 }
 
+// A time record to an identification: one channel's free decay, or an input/output sweep.
+Expected<Identification> identify_time_record(const TimeRecord& rec, const FileOptions& o,
+                                              const std::filesystem::path& path) {
+  const std::size_t channels = rec.channels.size();
+  const bool sweep_chosen = !o.input.empty() || !o.output.empty();
+  if (!o.column.empty() || channels == 1 || (!sweep_chosen && !o.frf && channels > 2)) {
+    auto ch = select_channel(rec, o.column);
+    if (!ch) return std::unexpected(ch.error());
+    return identify_free_decay(rec, *ch, o.identify);
+  }
+  // Input/output record: input defaults to the first channel, output to the next.
+  std::size_t in = 0, out = 1;
+  if (!o.input.empty()) {
+    auto c = select_channel(rec, o.input);
+    if (!c) return std::unexpected(c.error());
+    in = *c;
+  }
+  if (!o.output.empty()) {
+    auto c = select_channel(rec, o.output);
+    if (!c) return std::unexpected(c.error());
+    out = *c;
+  } else {
+    out = in + 1 < channels ? in + 1 : 0;
+  }
+  if (in == out || in >= channels || out >= channels) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "a sweep needs two different columns for input and output", path.string());
+  }
+  return identify_sweep(rec, in, out, o.frf, o.identify);
+}
+
+// A delimited text table: an FRF table, or a time record (its gaps repaired first).
+Expected<Identification> from_table(const std::filesystem::path& path, const FileOptions& o) {
+  auto table = read_csv(path);
+  if (!table) return std::unexpected(table.error());
+  if (looks_like_frf_table(*table)) {
+    auto frf = to_frf_record(*table, o.column);
+    if (!frf) return std::unexpected(frf.error());
+    return identify_frf(*frf, o.identify);
+  }
+  TimeRecordOptions to;
+  to.sample_rate_hz = o.sample_rate_hz;
+  auto rec = to_time_record(std::move(*table), to);
+  if (!rec) return std::unexpected(rec.error());
+  auto gaps = bridge_gaps(*rec);
+  if (!gaps) return std::unexpected(gaps.error());
+  auto id = identify_time_record(*rec, o, path);
+  if (id && gaps->any()) {  // not all the samples the noise model assumes were measured
+    id->warnings.push_back(gaps->describe());
+    id->status = Status::kSuspect;
+  }
+  return id;
+}
+
 }  // namespace
 
 Expected<Identification> identify_file(const std::filesystem::path& path, const FileOptions& o) {
@@ -53,45 +108,7 @@ Expected<Identification> identify_file(const std::filesystem::path& path, const 
     return make_error(ErrorCode::kIo, "is a directory, not a record", path.string());
   }
   if (detail::is_uff_file(path)) return from_uff(path, o);
-
-  auto table = read_csv(path);
-  if (!table) return std::unexpected(table.error());
-  if (looks_like_frf_table(*table)) {
-    auto frf = to_frf_record(*table, o.column);
-    if (!frf) return std::unexpected(frf.error());
-    return identify_frf(*frf, o.identify);
-  }
-
-  TimeRecordOptions to;
-  to.sample_rate_hz = o.sample_rate_hz;
-  auto rec = to_time_record(std::move(*table), to);
-  if (!rec) return std::unexpected(rec.error());
-  const std::size_t channels = rec->channels.size();
-  const bool sweep_chosen = !o.input.empty() || !o.output.empty();
-  if (!o.column.empty() || channels == 1 || (!sweep_chosen && !o.frf && channels > 2)) {
-    auto ch = select_channel(*rec, o.column);
-    if (!ch) return std::unexpected(ch.error());
-    return identify_free_decay(*rec, *ch, o.identify);
-  }
-  // Input/output record: input defaults to the first channel, output to the next.
-  std::size_t in = 0, out = 1;
-  if (!o.input.empty()) {
-    auto c = select_channel(*rec, o.input);
-    if (!c) return std::unexpected(c.error());
-    in = *c;
-  }
-  if (!o.output.empty()) {
-    auto c = select_channel(*rec, o.output);
-    if (!c) return std::unexpected(c.error());
-    out = *c;
-  } else {
-    out = in + 1 < channels ? in + 1 : 0;
-  }
-  if (in == out || in >= channels || out >= channels) {
-    return make_error(ErrorCode::kInvalidArgument,
-                      "a sweep needs two different columns for input and output", path.string());
-  }
-  return identify_sweep(*rec, in, out, o.frf, o.identify);
+  return from_table(path, o);
 }
 
 }  // namespace sdofid

@@ -11,7 +11,8 @@ namespace sdofid {
 struct Channel {
   std::string name;            ///< header name, or "column N" when the file has no header
   std::size_t file_column = 0; ///< 1-based column in the source file (0: not from a file)
-  std::vector<double> values;
+  std::vector<double> values;  ///< NaN marks a gap (a missing sample)
+  std::string unit;            ///< as the file states it ("m/s^2", "µm"), "" when it does not
 };
 
 /// A sampled time record: a shared time axis and one or more channels.

@@ -24,16 +24,28 @@ struct CsvOptions {
 /// A numeric table read from a delimited text file.
 ///
 /// Accepted dialects: comma, semicolon, tab or blank separated; decimal comma
-/// with ';' or tab; '#' comment lines anywhere; blank lines; CRLF or LF; a
-/// UTF-8 byte-order mark; an optional header row (quoted names allowed).
-/// Every cell must be a finite number.
+/// with ';' or tab; '#', '%' and ';' comment lines anywhere; blank lines; CRLF or LF;
+/// UTF-8 with or without a byte-order mark, UTF-16 with one, Windows-1252/Latin-1 names
+/// ("µm"); a preamble of metadata lines before the table (a stated sample rate is kept); an
+/// optional header row (quoted names allowed) and a units row under it; a trailing delimiter
+/// on every row; date-time cells ("2026-03-04T10:19:57.010Z", kept as seconds from the first
+/// whole second of their column). A cell is a finite number, a date-time, or a gap (empty,
+/// "NaN", "NA", "N/A", "#N/A", "null": stored as NaN, counted in gap_cells).
 struct Table {
   std::string source;              ///< file name used in messages
   std::vector<std::string> names;  ///< header names, or "column 1", ... without a header
   bool has_header = false;
   char delimiter = ',';
   bool decimal_comma = false;
-  std::vector<std::vector<double>> columns;  ///< columns[c][row]
+  std::vector<std::vector<double>> columns;  ///< columns[c][row]; NaN = a gap
+  std::vector<std::string> units;  ///< per column, from a units row or "name [unit]"; "" = none
+  std::vector<bool> datetime;      ///< per column: its cells were date-times (seconds)
+  std::optional<double> stated_sample_rate_hz;  ///< stated in the preamble, when unambiguous
+  std::size_t preamble_lines = 0;  ///< lines before the header (or the data) that were skipped
+  bool trailing_delimiter = false;
+  std::size_t gap_cells = 0;       ///< empty or NaN cells
+  std::size_t first_gap_line = 0;  ///< 1-based line and column of the first gap (0: none)
+  std::size_t first_gap_column = 0;
 
   [[nodiscard]] std::size_t rows() const noexcept {
     return columns.empty() ? 0 : columns.front().size();
@@ -78,9 +90,13 @@ struct TimeRecordOptions {
 };
 
 /// Interprets a table as a time record: finds the time column (by header, see
-/// time_unit_to_seconds, or the first column when it is strictly increasing and
-/// nearly uniform in a headerless file), checks that time strictly increases and
-/// is uniform within max_jitter_samples, and keeps every other column as a channel.
+/// time_unit_to_seconds; by a time unit in the units row; a date-time column; or the first
+/// column when it is strictly increasing and nearly uniform in a headerless file), leaves out
+/// sample-index columns ("Sample", "Index", "No." with consecutive integers), takes the
+/// sample rate stated in a preamble when there is no time column and no sample_rate_hz,
+/// checks that time strictly increases and
+/// is uniform within max_jitter_samples, and keeps every other column as a channel (with its
+/// unit; gaps stay NaN: see bridge_gaps in sdofid/io/gaps.hpp).
 /// fs = (N - 1) / (t_last - t_0); max_time_jitter = max |(t_n - t_0) fs - n| in samples.
 /// Errors: no time column and no sample_rate_hz (kInvalidArgument, "... give the sample
 /// rate (--fs)"); fewer than min_samples rows, time not strictly increasing or jitter

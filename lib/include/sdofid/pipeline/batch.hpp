@@ -65,7 +65,8 @@ using BatchCallback = std::function<void(const BatchProgress&)>;
     const std::filesystem::path& dir);
 
 /// The exit code of a batch: 0 when every record was identified, otherwise the largest
-/// exit_code_for(error.code) among the failed records (README "Exit codes").
+/// exit_code_for(error.code) among the failed records, and 6 (ExitCode::kSuspect) for an
+/// identified record whose status is Status::kSuspect (README "Exit codes").
 [[nodiscard]] int batch_exit_code(std::span<const BatchItem> items);
 
 /// The heading of the batch table, its columns as wide as format_batch_line's.
