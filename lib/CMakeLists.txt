@@ -39,7 +39,9 @@ set(SDOFID_PRIVATE_HEADERS
   src/io/csv_head.hpp
   src/io/csv_text.hpp
   src/io/file_kind.hpp
-  src/output/format.hpp)
+  src/output/format.hpp
+  src/pipeline/decay_stages.hpp
+  src/pipeline/frf_stages.hpp)
 list(TRANSFORM SDOFID_PRIVATE_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 # The public C++ headers (installed under include/sdofid/<stage>/); sdofid/sdofid.hpp forwards
 # every one of them.
