@@ -62,6 +62,29 @@ sdofid::Expected<std::vector<fs::path>> expand_inputs(const std::vector<std::str
   return out;
 }
 
+// One identified record: the JSON object or the readable report on stdout; a suspect result
+// (exit 6) also says so on stderr, with the last warning.
+void print_result(const sdofid::BatchItem& item, bool json) {
+  std::cout << (json ? sdofid::to_json(*item.result, 2) + "\n"
+                     : sdofid::format_report(*item.result));
+  if (item.result->status != sdofid::Status::kSuspect) return;
+  std::cerr << "sdof-id: " << item.path.string() << ": suspect result (exit 6)";
+  if (!item.result->warnings.empty()) std::cerr << ": " << item.result->warnings.back();
+  std::cerr << "\n";
+}
+
+// The batch's last stderr line: how many records failed, how many are suspect.
+void print_batch_failures(const std::vector<sdofid::BatchItem>& items, int worst) {
+  std::size_t failed = 0, suspect = 0;
+  for (const auto& item : items) {
+    failed += item.result ? 0 : 1;
+    suspect += item.result && item.result->status == sdofid::Status::kSuspect;
+  }
+  std::cerr << "sdof-id: " << failed << " of " << items.size() << " records failed";
+  if (suspect > 0) std::cerr << ", " << suspect << " suspect";
+  std::cerr << " (exit code " << worst << ")\n";
+}
+
 // Where the SVG of record `input` goes when --plot names a directory: DIR/<stem>.svg, with
 // -2, -3, ... for stems already taken.
 fs::path plot_path_in(const fs::path& dir, const fs::path& input,
@@ -224,13 +247,7 @@ int main(int argc, char** argv) try {
       std::cerr << "sdof-id: error: " << err.to_string() << "\n";
       if (json) std::cout << sdofid::error_to_json(err, -1) << "\n";
     } else {
-      std::cout << (json ? sdofid::to_json(*item.result, 2) + "\n"
-                         : sdofid::format_report(*item.result));
-      if (item.result->status == sdofid::Status::kSuspect) {
-        std::cerr << "sdof-id: " << item.path.string() << ": suspect result (exit 6)";
-        if (!item.result->warnings.empty()) std::cerr << ": " << item.result->warnings.back();
-        std::cerr << "\n";
-      }
+      print_result(item, json);
     }
   } else if (json) {
     for (const auto& item : items) std::cout << sdofid::batch_json_line(item) << "\n";
@@ -242,14 +259,7 @@ int main(int argc, char** argv) try {
   }
   std::cout.flush();
   if (batch && worst != 0) {
-    std::size_t failed = 0, suspect = 0;
-    for (const auto& item : items) {
-      failed += item.result ? 0 : 1;
-      suspect += item.result && item.result->status == sdofid::Status::kSuspect;
-    }
-    std::cerr << "sdof-id: " << failed << " of " << items.size() << " records failed";
-    if (suspect > 0) std::cerr << ", " << suspect << " suspect";
-    std::cerr << " (exit code " << worst << ")\n";
+    print_batch_failures(items, worst);
   }
 
   // Outputs, each written whole or not at all.

@@ -329,29 +329,35 @@ class Parser {
     if (end - p >= 32) {
       if (const char* q = parse_short_decimal(p, kDecimalComma ? ',' : '.', v)) return q;
     }
-    if constexpr (kDecimalComma) {  // the cell with '.' for ',' into a small buffer
-      char buffer[64];
-      std::size_t n = 0;
-      const char* q = p;
-      for (; q < end && n < sizeof buffer; ++q) {
-        const char ch = *q;
-        if (ch == table_.delimiter || ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' ||
-            ch == '.')
-          break;
-        buffer[n++] = ch == ',' ? '.' : ch;
-      }
-      if (n == 0 || n == sizeof buffer || (q < end && *q == '.')) return nullptr;
-      if (parse_simple_decimal(p, q, ',', v) != q) {
-        const auto [r, ec] = std::from_chars(buffer, buffer + n, v);
-        if (ec != std::errc{} || r != buffer + n || !std::isfinite(v)) return nullptr;
-      }
-      return q;
+    if constexpr (kDecimalComma) {
+      return comma_cell(p, end, v);
     } else {
       if (const char* q = parse_simple_decimal(p, end, '.', v)) return q;
       const auto [r, ec] = std::from_chars(p, end, v);
       if (ec != std::errc{} || !std::isfinite(v)) return nullptr;
       return r;
     }
+  }
+
+  // A decimal-comma cell that parse_short_decimal did not take: the cell with '.' for ',' in a
+  // small buffer.
+  const char* comma_cell(const char* p, const char* end, double& v) const {
+    char buffer[64];
+    std::size_t n = 0;
+    const char* q = p;
+    for (; q < end && n < sizeof buffer; ++q) {
+      const char ch = *q;
+      if (ch == table_.delimiter || ch == ' ' || ch == '\t' || ch == '\n' || ch == '\r' ||
+          ch == '.')
+        break;
+      buffer[n++] = ch == ',' ? '.' : ch;
+    }
+    if (n == 0 || n == sizeof buffer || (q < end && *q == '.')) return nullptr;
+    if (parse_simple_decimal(p, q, ',', v) != q) {
+      const auto [r, ec] = std::from_chars(buffer, buffer + n, v);
+      if (ec != std::errc{} || r != buffer + n || !std::isfinite(v)) return nullptr;
+    }
+    return q;
   }
 
   // After the last cell of a fast row: a trailing delimiter, blanks, an optional CR, then a LF

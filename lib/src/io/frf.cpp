@@ -417,12 +417,18 @@ Expected<std::vector<FrfColumnInfo>> list_frf_columns(const Table& table) {
   return out;
 }
 
-Expected<FrfRecord> to_frf_record(const Table& table, std::string_view column_spec) {
-  if (table.gap_cells > 0) {  // a spectral line has no neighbour in time to stand in for it
+// group_columns of a table without gaps: an FRF line has no neighbour in time to stand in for
+// a missing one, so an empty or NaN cell is an error.
+Expected<Grouping> gap_free_groups(const Table& table) {
+  if (table.gap_cells > 0) {
     return make_error(ErrorCode::kMalformedInput, "empty or NaN cell in an FRF table",
                       table.source, table.first_gap_line, table.first_gap_column);
   }
-  auto grouping = group_columns(table);
+  return group_columns(table);
+}
+
+Expected<FrfRecord> to_frf_record(const Table& table, std::string_view column_spec) {
+  auto grouping = gap_free_groups(table);
   if (!grouping) return std::unexpected(grouping.error());
   const auto& groups = grouping->groups;
   auto chosen = select_group(table, groups, column_spec);

@@ -187,6 +187,16 @@ std::vector<BatchItem> identify_batch(std::span<const std::filesystem::path> pat
   return items;
 }
 
+namespace {
+// load_time_record with its gaps repaired as identify_file repairs them.
+Expected<TimeRecord> load_gap_free(const std::filesystem::path& path, const TimeRecordOptions& to) {
+  auto rec = load_time_record(path, to);
+  if (!rec) return rec;
+  if (auto gaps = bridge_gaps(*rec); !gaps) return std::unexpected(gaps.error());
+  return rec;
+}
+}  // namespace
+
 PlotExtras load_plot_extras(const std::filesystem::path& path, const FileOptions& o,
                             const Identification& id) {
   PlotExtras ex;
@@ -212,8 +222,8 @@ PlotExtras load_plot_extras(const std::filesystem::path& path, const FileOptions
         if (!fn) return ex;
         rec = to_time_record(*fn, path.string());
       } else {
-        rec = load_time_record(path, to);
-        if (!rec || !bridge_gaps(*rec)) return ex;
+        rec = load_gap_free(path, to);
+        if (!rec) return ex;
         auto c = select_channel(*rec, o.column.empty() ? channel_spec(id.channel) : o.column);
         if (!c) return ex;
         ch = *c;
@@ -224,8 +234,8 @@ PlotExtras load_plot_extras(const std::filesystem::path& path, const FileOptions
     } else if (id.kind == "sweep" && !uff) {
       const auto arrow = id.channel.find(" -> ");
       if (arrow == std::string::npos) return ex;
-      auto rec = load_time_record(path, to);
-      if (!rec || !bridge_gaps(*rec)) return ex;
+      auto rec = load_gap_free(path, to);
+      if (!rec) return ex;
       auto in = select_channel(*rec, channel_spec(id.channel.substr(0, arrow)));
       auto out = select_channel(*rec, channel_spec(id.channel.substr(arrow + 4)));
       if (!in || !out) return ex;
