@@ -32,6 +32,14 @@ std::optional<sdofid::Band> parse_band(const std::string& s) {
   }
 }
 
+// --model NAME into the options: true when NAME is empty (not given: the file's shape) or a
+// known shape.
+bool set_model(const std::string& name, sdofid::IdentifyOptions& options) {
+  if (name.empty()) return true;
+  options.model = sdofid::parse_frf_model(name);
+  return options.model.has_value();
+}
+
 int usage_error(const std::string& message) {
   std::cerr << "sdof-id: error: " << message << "\n";
   return static_cast<int>(sdofid::ExitCode::kUsage);
@@ -117,7 +125,7 @@ int main(int argc, char** argv) try {
   std::vector<std::string> files;
   sdofid::FileOptions fo;
   bool json = false;
-  std::string band, model = "receptance";
+  std::string band, model;
   std::optional<double> mass, fs;
   std::optional<std::size_t> block;
   app.add_option("files", files,
@@ -136,8 +144,9 @@ int main(int argc, char** argv) try {
   app.add_flag("--frf", fo.frf, "identify in the frequency domain (FRF tables, sweeps)");
   app.add_option("--model", model,
                  "FRF shape: receptance, mobility, accelerance, base-relative, transmissibility, "
-                 "eccentric-mass, transmitted-force, seismometer, accelerometer")
-      ->capture_default_str();
+                 "eccentric-mass, transmitted-force, seismometer, accelerometer (default: "
+                 "the shape the file states by its names, units or UFF header, else the one "
+                 "of least BIC; sweeps: receptance)");
   app.add_option("--input", fo.input, "sweep: the input column (default: first after time)");
   app.add_option("--output", fo.output, "sweep: the output column (default: the next one)");
   app.add_option("--block", block, "UFF: the 1-based dataset-58 block")->check(CLI::PositiveNumber);
@@ -175,9 +184,8 @@ int main(int argc, char** argv) try {
     if (!fo.identify.band)
       return usage_error("--band wants F1:F2 in Hz with 0 <= F1 < F2, got '" + band + "'");
   }
-  const auto m = sdofid::parse_frf_model(model);
-  if (!m) return usage_error("unknown --model '" + model + "' (see sdof-id --help)");
-  fo.identify.model = *m;
+  if (!set_model(model, fo.identify))
+    return usage_error("unknown --model '" + model + "' (see sdof-id --help)");
   fo.identify.mass_kg = mass;
   fo.sample_rate_hz = fs;
   fo.block = block;

@@ -90,7 +90,8 @@ TEST(CliBatch, JsonLinesOneObjectPerRecord) {
   EXPECT_EQ(j[0]["kind"], "free_decay");
   EXPECT_NEAR(j[0]["natural_frequency_hz"].get<double>(), 47.8704, 0.005 * 47.8704);
   ASSERT_TRUE(j[1].contains("error"));
-  EXPECT_EQ(j[1]["line"], 52);
+  EXPECT_EQ(j[1]["line"], 3);  // bad_text.csv: "abc" in row 3, column 2
+  EXPECT_EQ(j[1]["column"], 2);
   EXPECT_EQ(j[1]["exit_code"], 4);
   EXPECT_TRUE(has(j[1]["file"].get<std::string>(), "bad_text.csv"));
   EXPECT_EQ(j[2]["kind"], "frf");

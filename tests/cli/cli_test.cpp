@@ -121,12 +121,33 @@ INSTANTIATE_TEST_SUITE_P(
                       Refusal{"bad_binary.csv", 4, "binary", ":"},
                       Refusal{"bad_flat.csv", 5, "constant", ":"}));
 
+TEST(Cli, ARecordWithAGapIsAnalysedOnItsLongestGapFreePartAndSaysSo) {
+  // bad_nan.csv: one "nan" cell (row 52, t = 0.50 s) in 200 samples at 100 Hz of a 5.30516 Hz
+  // sine (omega = 100/3 rad/s). The part after it (149 samples) is analysed: suspect, exit 6.
+  const CliRun r = run_cli({shared("cases/bad_nan.csv")});
+  EXPECT_EQ(r.exit_code, 6) << r.err;
+  EXPECT_NE(r.out.find("warning: 1 missing sample(s)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("149 of 200 samples"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("bad_nan.csv: suspect result (exit 6): 1 missing sample(s)"),
+            std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  const CliRun j = run_cli({shared("cases/bad_nan.csv"), "--json"});
+  EXPECT_EQ(j.exit_code, 6);
+  EXPECT_NE(j.out.find("\"status\": \"suspect\""), std::string::npos) << j.out;
+  EXPECT_NE(j.out.find("5.3051"), std::string::npos) << j.out;
+}
+
 TEST(Cli, MissingFileDirectoryAndUsageErrors) {
   CliRun r = run_cli({"/nonexistent/decay.csv"});
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("/nonexistent/decay.csv"), std::string::npos);
+  // A directory without its trailing slash is the batch of its records, as with the slash
+  // (issue 23 item 3): the same table and the same worst exit code.
   r = run_cli({shared("cases")});
-  EXPECT_EQ(r.exit_code, 3) << r.err;
+  const CliRun slash = run_cli({shared("cases") + "/"});
+  EXPECT_EQ(r.exit_code, slash.exit_code) << r.err;
+  EXPECT_EQ(r.out, slash.out);
+  EXPECT_NE(r.err.find("of 46 records failed"), std::string::npos) << r.err;
   r = run_cli({shared("cases/decay_00.csv"), "--band", "300:150"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--band"), std::string::npos);
@@ -141,8 +162,9 @@ TEST(Cli, MissingFileDirectoryAndUsageErrors) {
   EXPECT_NE(r.out.find("--band"), std::string::npos);
 }
 
-TEST(Cli, AmbiguousColumnsAreListed) {
-  // Three channels after time and no --column: an error that lists them.
+TEST(Cli, SeveralColumnsAreEachIdentified) {
+  // Three channels after time, nothing said and no --column: each is identified on its own
+  // (`channels`); ramps bound no f_n or zeta, so no joint estimate lends them a precision.
   const auto dir = std::filesystem::temp_directory_path() / ("sdofid-amb-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto file = dir / "three.csv";
@@ -151,10 +173,14 @@ TEST(Cli, AmbiguousColumnsAreListed) {
     o << "time_s,a,b,c\n";
     for (int i = 0; i < 100; ++i) o << i * 0.01 << "," << i << "," << -i << "," << 2 * i << "\n";
   }
-  const CliRun r = run_cli({file.string()});
-  EXPECT_NE(r.exit_code, 0);
-  for (const char* name : {"a", "b", "c"}) EXPECT_NE(r.err.find(name), std::string::npos);
-  EXPECT_NE(r.err.find("--column"), std::string::npos) << r.err;
+  const CliRun r = run_cli({"--json", file.string()});
+  const auto j = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_TRUE(j.is_object()) << r.out << r.err;
+  ASSERT_TRUE(j.contains("channels"));
+  ASSERT_EQ(j["channels"].size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(j["channels"][k]["channel"], std::string(1, char('a' + k)));
+  EXPECT_NE(j["method"], "joint_time_fit");
+  EXPECT_TRUE(j["natural_frequency_hz_std"].is_null()) << j["natural_frequency_hz_std"];
   std::filesystem::remove_all(dir);
 }
 

@@ -374,7 +374,7 @@ TEST(IdentifyDecay, MassGivesStiffnessAndDamping) {
 TimeRecord make_record(const std::vector<double>& x, double fs) {
   TimeRecord r;
   r.sample_rate_hz = fs;
-  r.channels.push_back({"x", 2, x});
+  r.channels.push_back({"x", 2, x, ""});
   for (std::size_t i = 0; i < x.size(); ++i) r.time_s.push_back(static_cast<double>(i) / fs);
   return r;
 }

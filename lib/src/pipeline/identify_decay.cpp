@@ -25,6 +25,7 @@
 #include "dsp/median.hpp"
 #include "fit/fit_quality.hpp"
 #include "pipeline/decay_stages.hpp"
+#include "pipeline/modes.hpp"
 #include "sdofid/dsp/peaks.hpp"
 #include "sdofid/dsp/spectrum.hpp"
 #include "sdofid/estimators/log_decrement.hpp"
@@ -1104,6 +1105,13 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   }
   if (std::isfinite(spec.dominant_hz) && sv.oscillating) id.estimates.push_back(spectrum_peak_estimate(spec));
   id.recommended = fit_est;
+  // Every mode of the fit (issue 21, item 6); the identified one with the estimate's own stds.
+  id.modes = detail::decay_fit_modes(f);
+  for (auto& m : id.modes) {
+    if (m.natural_frequency_hz != f.mode.natural_frequency_hz) continue;
+    m.natural_frequency_hz_std = fit_est.natural_frequency_hz_std;
+    m.damping_ratio_std = fit_est.damping_ratio_std;
+  }
   id.fit = detail::fit_quality(f);
   fit_warnings(*tf, modes, id.warnings);
   if (opt.mass_kg) {

@@ -5,7 +5,9 @@
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
 #include "sdofid/io/gaps.hpp"
+#include "sdofid/pipeline/classify.hpp"
 #include "sdofid/pipeline/identify.hpp"
+#include "sdofid/pipeline/identify_multi.hpp"
 #include "sdofid/io/uff.hpp"
 
 namespace sdofid {
@@ -43,17 +45,28 @@ Expected<Identification> from_uff(const std::filesystem::path& path, const FileO
   return identify_frf(*frf, o.identify);
 }
 
-// A time record to an identification: one channel's free decay, or an input/output sweep.
-Expected<Identification> identify_time_record(const TimeRecord& rec, const FileOptions& o,
-                                              const std::filesystem::path& path) {
-  const std::size_t channels = rec.channels.size();
-  const bool sweep_chosen = !o.input.empty() || !o.output.empty();
-  if (!o.column.empty() || channels == 1 || (!sweep_chosen && !o.frf && channels > 2)) {
-    auto ch = select_channel(rec, o.column);
-    if (!ch) return std::unexpected(ch.error());
-    return identify_free_decay(rec, *ch, o.identify);
+// The route of a time record by its classification (with nothing chosen on the command line).
+Expected<Identification> route_time_record(const TimeRecord& rec, const RecordPlan& plan,
+                                           const IdentifyOptions& options) {
+  switch (plan.kind) {
+    case RecordClass::kFreeDecay:
+      return identify_free_decay(rec, plan.responses.empty() ? 0 : plan.responses.front(), options);
+    case RecordClass::kMultiResponse:
+      return identify_responses(rec, plan, options);
+    case RecordClass::kImpact:
+      return identify_impact(rec, plan, options);
+    case RecordClass::kSweep:
+      break;
   }
-  // Input/output record: input defaults to the first channel, output to the next.
+  return identify_sweep(rec, plan.input.value_or(0), plan.responses.empty() ? 1 : plan.responses.front(),
+                        false, options);
+}
+
+// An input/output record with --input/--output/--frf: input defaults to the first channel,
+// output to the next.
+Expected<Identification> identify_chosen_sweep(const TimeRecord& rec, const FileOptions& o,
+                                               const std::filesystem::path& path) {
+  const std::size_t channels = rec.channels.size();
   std::size_t in = 0, out = 1;
   if (!o.input.empty()) {
     auto c = select_channel(rec, o.input);
@@ -72,6 +85,28 @@ Expected<Identification> identify_time_record(const TimeRecord& rec, const FileO
                       "a sweep needs two different columns for input and output", path.string());
   }
   return identify_sweep(rec, in, out, o.frf, o.identify);
+}
+
+// A time record to an identification: the chosen column's free decay, the route its
+// classification names, or the chosen input/output sweep.
+Expected<Identification> identify_time_record(const TimeRecord& rec, const FileOptions& o,
+                                              const std::filesystem::path& path) {
+  const std::size_t channels = rec.channels.size();
+  const bool sweep_chosen = !o.input.empty() || !o.output.empty();
+  if (!o.column.empty() || (channels == 1 && (sweep_chosen || o.frf))) {
+    auto ch = select_channel(rec, o.column);
+    if (!ch) return std::unexpected(ch.error());
+    return identify_free_decay(rec, *ch, o.identify);
+  }
+  if (!sweep_chosen && !o.frf) {
+    // What the record is, from its names and signals (issue 21, item 1).
+    const RecordPlan plan = classify_record(rec);
+    Expected<Identification> id = route_time_record(rec, plan, o.identify);
+    // What each column was taken for, where there was a choice (two channels or more).
+    if (id && channels > 1) id->columns = column_beliefs(plan);
+    return id;
+  }
+  return identify_chosen_sweep(rec, o, path);
 }
 
 // A delimited text table: an FRF table, or a time record (its gaps repaired first).

@@ -30,12 +30,14 @@
 #include <utility>
 #include <vector>
 
+#include "output/format.hpp"
 #include "dsp/median.hpp"
 #include "fit/fit_quality.hpp"
 #include "pipeline/frf_stages.hpp"
 #include "sdofid/fit/frf_fit.hpp"
 #include "sdofid/estimators/half_power.hpp"
 #include "sdofid/pipeline/identify.hpp"
+#include "pipeline/frf_route.hpp"
 
 namespace sdofid {
 namespace {
@@ -77,11 +79,7 @@ constexpr std::size_t kMaxWholeTableLines = 2048;  // last look at the whole tab
 constexpr double kPhaseWarningDeg = 45.0;     // |arg G| beyond this: model phase disagrees
 constexpr double kLowCoherence = 0.6;
 
-std::string num(double v, int digits = 6) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+std::string num(double v, int digits = 6) { return detail::significant(v, digits); }
 
 // A local maximum of |H| and its topographic prominence over [first, last).
 struct ProminentPeak {
@@ -443,12 +441,12 @@ Expected<FrfStart> frf_start(const FrfLines& lines, const FrfBand& band,
       std::max_element(s.band_average.begin() + static_cast<std::ptrdiff_t>(first),
                        s.band_average.begin() + static_cast<std::ptrdiff_t>(last)) -
       s.band_average.begin());
-  s.peak = pick_peak(f_all, mag, options.model, first, last);
+  s.peak = pick_peak(f_all, mag, *options.model, first, last);
   if (!s.peak.interior && band.how != AutoBand::kHighestLine) {
     // A second look (see identify_frf): the highest line is noise at the band's edge; the peak
     // is the highest line of |H| within the half-power band of its 5-line average.
     const auto [l, r] = half_power_lines(s.band_average, s.average_top, first, last);
-    if (r >= l + 2) s.peak = pick_peak(f_all, mag, options.model, l, r + 1);
+    if (r >= l + 2) s.peak = pick_peak(f_all, mag, *options.model, l, r + 1);
   }
   if (!s.peak.interior) {
     band_suspect = true;
@@ -464,9 +462,9 @@ Expected<FrfStart> frf_start(const FrfLines& lines, const FrfBand& band,
   id.estimates.push_back(pick);
 
   HalfPowerOptions hpo;
-  hpo.model = options.model;
+  hpo.model = *options.model;
   s.half_power = half_power(f_all, mag, hpo, first, last);
-  half_power_estimates(s, std::string(to_string(options.model)), id);
+  half_power_estimates(s, std::string(to_string(*options.model)), id);
   const auto& hp = s.half_power;
   s.natural_frequency_hz = s.peak.frequency_hz;
   if (hp && std::isfinite(hp->damping_ratio_exact)) {
@@ -547,7 +545,7 @@ FrfFitStage frf_fit_stage(const FrfLines& lines, const FrfBand& band, const FrfS
     st.noise_std = coherence_noise_std(h_band, std::span<const double>(frf.coherence).subspan(band.first, used));
   }
   FrfFitOptions& fo = st.options;
-  fo.model = options.model;
+  fo.model = *options.model;
   fo.initial_natural_frequency_hz = start.natural_frequency_hz;
   fo.initial_damping_ratio = start.damping_ratio;
   fo.magnitude_only = !frf.has_phase;
@@ -826,7 +824,7 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
   id.kind = "frf";
   id.source = frf.source;
   id.channel = frf.name;
-  id.model = std::string(to_string(options.model));
+  id.model = std::string(to_string(*options.model));
   id.samples = frf.size();
   id.mass_kg = options.mass_kg;
 
@@ -877,8 +875,10 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
 
 }  // namespace
 
-Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOptions& options) {
-  using detail::AutoBand;
+namespace detail {
+
+// options.model is set (identify_frf, model_choice.cpp, resolves it).
+Expected<Identification> identify_frf_shape(const FrfRecord& frf, const IdentifyOptions& options) {
   bool band_suspect = false;
   auto id = identify_frf_in(frf, options, AutoBand::kHighestLine, band_suspect);
   if (options.band || !band_suspect) return id;
@@ -901,5 +901,7 @@ Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOption
   }
   return id;
 }
+
+}  // namespace detail
 
 }  // namespace sdofid
