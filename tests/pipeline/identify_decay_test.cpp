@@ -144,6 +144,56 @@ TEST(IdentifyDecay, PreprocessingPretriggerDriftAndSecondMode) {
   EXPECT_TRUE(mentions_mode);
 }
 
+TEST(IdentifyDecay, PreTriggerShorterThanAPeriodIsSkipped) {
+  // A velocity decay released after 3 to 20 quiet samples (the period is 35 samples): the
+  // response jumps at the release. Fitting from the record start (the pre-trigger's zeros beside
+  // the jump) missed zeta by 30 %; the window must start at the release.
+  for (const std::size_t pre : {3u, 8u, 11u, 20u}) {
+    for (const double zeta : {0.03, 0.108}) {
+      DecaySimulation sim;
+      sim.natural_frequency_hz = 142.64;
+      sim.damping_ratio = zeta;
+      sim.sample_rate_hz = 5000;
+      sim.samples = 1024 - pre;
+      sim.pretrigger_samples = pre;
+      sim.quantity = Quantity::kVelocity;
+      sim.amplitude = 135.0;
+      sim.noise_std = 1.35;  // 40 dB
+      sim.seed = 7 + pre;
+      const TimeRecord rec = simulate_free_decay(sim);
+      auto id = identify_free_decay(rec, 0);
+      ASSERT_TRUE(id) << pre << ": " << id.error().message;
+      const CrlbResult b = crlb_free_decay(decay_crlb_input(sim));
+      EXPECT_NEAR(id->recommended.natural_frequency_hz / 142.64, 1.0, 5 * b.rel_fn) << pre;
+      EXPECT_NEAR(id->recommended.damping_ratio / zeta, 1.0, 5 * b.rel_zeta) << pre << " " << zeta;
+      // At the release or a sample or two after it (the release sample is ~0, the next rise).
+      EXPECT_GE(id->window_start_s, (static_cast<double>(pre) - 0.5) / 5000.0) << pre;
+      EXPECT_LE(id->window_start_s, (static_cast<double>(pre) + 2.5) / 5000.0) << pre;
+    }
+  }
+}
+
+TEST(IdentifyDecay, ARecordRingingFromItsFirstSampleKeepsItsStart) {
+  // Released at sample 0 from its equilibrium (a velocity decay starting at its zero crossing's
+  // opposite: phase such that the first samples rise through the 4-std band): no pre-trigger.
+  for (const double phase : {0.0, 1.2, 1.5707963, 2.0}) {
+    DecaySimulation sim;
+    sim.natural_frequency_hz = 142.64;
+    sim.damping_ratio = 0.03;
+    sim.sample_rate_hz = 5000;
+    sim.samples = 1024;
+    sim.phase_rad = phase;
+    sim.amplitude = 100.0;
+    sim.noise_std = 1.0;
+    sim.seed = 3;
+    const TimeRecord rec = simulate_free_decay(sim);
+    auto id = identify_free_decay(rec, 0);
+    ASSERT_TRUE(id) << id.error().message;
+    EXPECT_LT(id->window_start_s, 0.25 / 142.64) << phase;
+    EXPECT_NEAR(id->recommended.natural_frequency_hz / 142.64, 1.0, 0.005) << phase;
+  }
+}
+
 TEST(IdentifyDecay, BandChoosesTheMode) {
   DecaySimulation sim;
   sim.natural_frequency_hz = 12.0;

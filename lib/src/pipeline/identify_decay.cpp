@@ -377,6 +377,33 @@ DecaySpectrum decay_spectrum(const DecaySignal& sig, const IdentifyOptions& opt)
 
 namespace {
 
+// A pre-trigger shorter than quiet_pre_trigger_end's period: the samples from the record start
+// up to the first one beyond 4 noise std (before the first large excursion), their mean square
+// about their own mean within 6 of its sampling std of the noise's, and that large excursion
+// beyond 6 noise std (an event, not noise). The back-extrapolated decay misfits every
+// pre-trigger sample by about its amplitude, so even a few bias the fit; wrongly skipped, the
+// samples are within the noise band and carry little of the decay: a record ringing at high SNR
+// from its first sample leaves the band within a sample or two, at low SNR its mean square
+// exceeds the noise's over more than half a period.
+std::size_t short_pre_trigger_end(const DecaySignal& sig, const DecaySpectrum& spec) {
+  const double sigma = spec.noise_std;
+  if (!(sigma > 0.0) || !(std::abs(sig.deviation(spec.first_large)) > kEventSigmas * sigma)) return 0;
+  std::size_t run = 0;
+  double sum = 0.0, sum_sq = 0.0;
+  for (; run < spec.first_large; ++run) {
+    const double d = sig.deviation(run);
+    if (!(std::abs(d) < kQuietSigmas * sigma)) break;
+    sum += d;
+    sum_sq += d * d;
+  }
+  if (run == 0) return 0;
+  // About the stretch's own mean: the record's line, fitted through the decay too, sits a few
+  // noise std off a short pre-trigger's level.
+  const double l = static_cast<double>(run);
+  const double quiet_sum_sq = l * sigma * sigma * (1.0 + kMeanSquareSigmas * std::sqrt(2.0 / l));
+  return sum_sq - sum * sum / l <= quiet_sum_sq ? run : 0;
+}
+
 // Back from the first large excursion to the end of the last quiet stretch (a pre-trigger: at
 // least a period, or 16 samples, all within 4 noise std of the equilibrium, and their mean
 // square within 6 of its sampling std, sigma^2 sqrt(2 / L), of the noise's: at 10 dB SNR a
@@ -405,6 +432,7 @@ std::size_t quiet_pre_trigger_end(const DecaySignal& sig, const DecaySpectrum& s
     }
     if (run >= need && sum_sq <= quiet_sum_sq) release = i + 1;
   }
+  if (release == 0) release = short_pre_trigger_end(sig, spec);
   return release;
 }
 
@@ -812,8 +840,11 @@ std::optional<std::string> frequency_drift_warning(const DecayWindow& w, double 
   const double cycles = fd_fit * (tw.back() - tw.front());
   if (!(f.mode.damping_ratio < 0.3 && cycles >= 4.0)) return std::nullopt;
   const double alpha = f.mode.damping_ratio * kTwoPi * f.mode.natural_frequency_hz;
-  const double t_split = std::min(tw.front() + 0.5 * (tw.back() - tw.front()),
-                                  tw.front() + std::log(1.0 / kDriftSplitEnvelope) / alpha);
+  // Where the envelope falls to 35 %, but at least 1.5 cycles in (a heavily damped decay falls
+  // there within fewer), and at most half the window.
+  const double t_envelope = std::max(std::log(1.0 / kDriftSplitEnvelope) / alpha,
+                                     kDriftMinCycles / fd_fit);
+  const double t_split = tw.front() + std::min(0.5 * (tw.back() - tw.front()), t_envelope);
   const auto split =
       static_cast<std::size_t>(std::lower_bound(tw.begin(), tw.end(), t_split) - tw.begin());
   DecayFitOptions so = fit.options;
