@@ -77,8 +77,14 @@ TEST(Cli, RealImpactTestVtbCase1) {
 TEST(Cli, RealSeismometerDecaysWarnThatTheFrequencyDrifts) {
   for (const char* f : {"seismometer_blow.csv", "seismometer_blow5.csv"}) {
     const CliRun r = run_cli({shared(std::string("real_records/free_decay/") + f), "--json"});
-    ASSERT_EQ(r.exit_code, 0) << f << ": " << r.err;
+    // The period shortens by about 10 % as the swing decays: f_n is an average over
+    // amplitude, so the result is suspect (exit 6, reason "nonlinear"), its numbers printed.
+    ASSERT_EQ(r.exit_code, 6) << f << ": " << r.err;
     const json j = parse_one(r);
+    EXPECT_EQ(j["status"], "suspect") << f;
+    bool nonlinear = false;
+    for (const auto& s : j["suspect_reasons"]) nonlinear |= s == "nonlinear";
+    EXPECT_TRUE(nonlinear) << f << ": " << j["suspect_reasons"].dump();
     EXPECT_GE(j["natural_frequency_hz"].get<double>(), 0.060) << f;
     EXPECT_LE(j["natural_frequency_hz"].get<double>(), 0.075) << f;
     EXPECT_GE(j["damping_ratio"].get<double>(), 0.05) << f;
@@ -128,12 +134,11 @@ TEST(Cli, ARecordWithAGapIsAnalysedOnItsLongestGapFreePartAndSaysSo) {
   EXPECT_EQ(r.exit_code, 6) << r.err;
   EXPECT_NE(r.out.find("warning: 1 missing sample(s)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("149 of 200 samples"), std::string::npos) << r.out;
-  EXPECT_NE(r.err.find("bad_nan.csv: suspect result (exit 6): 1 missing sample(s)"),
-            std::string::npos) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("sdof-id: suspect: samples are missing"), std::string::npos) << r.err;
   const CliRun j = run_cli({shared("cases/bad_nan.csv"), "--json"});
   EXPECT_EQ(j.exit_code, 6);
   EXPECT_NE(j.out.find("\"status\": \"suspect\""), std::string::npos) << j.out;
+  EXPECT_NE(j.out.find("\"missing_samples\""), std::string::npos) << j.out;
   EXPECT_NE(j.out.find("5.3051"), std::string::npos) << j.out;
 }
 

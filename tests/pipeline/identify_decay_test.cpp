@@ -145,10 +145,10 @@ TEST(IdentifyDecay, PreprocessingPretriggerDriftAndSecondMode) {
 }
 
 TEST(IdentifyDecay, PreTriggerShorterThanAPeriodIsSkipped) {
-  // A velocity decay released after 3 to 20 quiet samples (the period is 35 samples): the
-  // response jumps at the release. Fitting from the record start (the pre-trigger's zeros beside
-  // the jump) missed zeta by 30 %; the window must start at the release.
-  for (const std::size_t pre : {3u, 8u, 11u, 20u}) {
+  // A velocity decay released from rest after 9 to 30 quiet samples (a quarter of the period of
+  // 35 samples and more): fitting from the record start (the pre-trigger's zeros beside the
+  // rising decay) missed zeta by 20 to 40 %; the window must start at the release.
+  for (const std::size_t pre : {9u, 11u, 20u, 30u}) {
     for (const double zeta : {0.03, 0.108}) {
       DecaySimulation sim;
       sim.natural_frequency_hz = 142.64;

@@ -6,8 +6,23 @@
 
 #include "output/format.hpp"
 #include "sdofid/pipeline/classify.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 
 namespace sdofid {
+
+std::string_view status_name(Status s) noexcept {
+  return s == Status::kSuspect ? "suspect" : "ok";
+}
+
+std::string_view damping_model_name(DampingModel m) noexcept {
+  switch (m) {
+    case DampingModel::kViscous: return "viscous";
+    case DampingModel::kCoulomb: return "coulomb";
+    case DampingModel::kAmplitudeDependent: return "amplitude_dependent";
+  }
+  return "viscous";
+}
+
 namespace {
 
 using nlohmann::ordered_json;
@@ -40,6 +55,25 @@ void put_numbers(ordered_json& j, const ModeEstimate& m) {
   j["damping_ratio_std"] = num(m.damping_ratio_std);
 }
 
+ordered_json mode_json(const ModeEstimate& m) {
+  ordered_json j;
+  put_numbers(j, m);
+  return j;
+}
+
+ordered_json hits_json(const std::vector<HitResult>& hits) {
+  ordered_json a = ordered_json::array();
+  for (const HitResult& h : hits) {
+    ordered_json j;
+    j["start_s"] = num(h.start_s);
+    j["end_s"] = num(h.end_s);
+    j.update(mode_json(h.estimate));
+    j["status"] = status_name(h.status);
+    a.push_back(std::move(j));
+  }
+  return a;
+}
+
 ordered_json modes_json(const std::vector<ModeEstimate>& modes) {
   ordered_json a = ordered_json::array();
   for (const auto& m : modes) {
@@ -53,8 +87,16 @@ ordered_json modes_json(const std::vector<ModeEstimate>& modes) {
   return a;
 }
 
-// The JSON contract's name of a status.
-const char* status_text(Status s) { return s == Status::kSuspect ? "suspect" : "ok"; }
+ordered_json backbone_json(const std::vector<BackbonePoint>& points) {
+  ordered_json a = ordered_json::array();
+  for (const BackbonePoint& p : points) {
+    ordered_json j;
+    j["amplitude"] = num(p.amplitude);
+    j.update(mode_json(p.estimate));
+    a.push_back(std::move(j));
+  }
+  return a;
+}
 
 ordered_json channels_json(const std::vector<ChannelResult>& channels) {
   ordered_json a = ordered_json::array();
@@ -64,7 +106,7 @@ ordered_json channels_json(const std::vector<ChannelResult>& channels) {
     j["role"] = to_string(c.role);
     j["quantity"] = c.quantity;
     put_numbers(j, c.estimate);
-    j["status"] = status_text(c.status);
+    j["status"] = status_name(c.status);
     if (!c.modes.empty()) j["modes"] = modes_json(c.modes);
     a.push_back(std::move(j));
   }
@@ -169,12 +211,22 @@ std::string modes_text(const Identification& id) {
 
 }  // namespace
 
+
+std::vector<std::string> displayed_warnings(const Identification& id) {
+  std::vector<std::string> out = id.warnings;
+  for (const Suspicion s : id.suspicions) out.emplace_back(suspicion_text(s));
+  return out;
+}
+
 std::string to_json(const Identification& id, int indent) {
   const Estimate& r = id.recommended;
   ordered_json j;
   if (!id.source.empty()) j["file"] = id.source;
   j["kind"] = id.kind;
-  j["status"] = status_text(id.status);
+  j["status"] = status_name(id.status);
+  ordered_json reasons = ordered_json::array();
+  for (const Suspicion s : id.suspicions) reasons.push_back(suspicion_code(s));
+  j["suspect_reasons"] = std::move(reasons);
   if (!id.channel.empty()) j["channel"] = id.channel;
   j["method"] = r.method;
   j["natural_frequency_hz"] = num(r.natural_frequency_hz);
@@ -220,7 +272,10 @@ std::string to_json(const Identification& id, int indent) {
     j["damping_n_s_per_m"] = num(id.physical->damping_n_s_per_m);
     j["critical_damping_n_s_per_m"] = num(id.physical->critical_damping_n_s_per_m);
   }
-  j["warnings"] = id.warnings;
+  if (id.kind == "free_decay") j["damping_model"] = damping_model_name(id.damping_model);
+  if (!id.hits.empty()) j["hits"] = hits_json(id.hits);
+  if (!id.backbone.empty()) j["backbone"] = backbone_json(id.backbone);
+  j["warnings"] = displayed_warnings(id);
   return dump(j, indent);
 }
 
@@ -253,7 +308,10 @@ std::string format_report(const Identification& id) {
   }
   out += "  recommended: " + r.method + "\n";
   if (!id.model.empty()) out += "  model: " + model_text(id) + "\n";
-  out += "\n";
+  out += "  status: " + std::string(id.status == Status::kSuspect
+                                        ? "SUSPECT (the warnings say why; exit code 6)"
+                                        : "ok") +
+         "\n\n";
   out += columns_text(id);
   out += channels_text(id);
   out += modes_text(id);
@@ -282,7 +340,7 @@ std::string format_report(const Identification& id) {
   }
   if (id.band) out += ", band " + fmt("%g", id.band->low_hz) + " .. " + fmt("%g", id.band->high_hz) + " Hz";
   out += "\n";
-  for (const auto& w : id.warnings) out += "  warning: " + w + "\n";
+  for (const auto& w : displayed_warnings(id)) out += "  warning: " + w + "\n";
   return out;
 }
 

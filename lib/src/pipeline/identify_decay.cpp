@@ -24,13 +24,16 @@
 
 #include "dsp/median.hpp"
 #include "fit/fit_quality.hpp"
+#include "pipeline/damping_model.hpp"
 #include "pipeline/decay_stages.hpp"
 #include "pipeline/modes.hpp"
+#include "pipeline/qualify_decay.hpp"
 #include "sdofid/dsp/peaks.hpp"
 #include "sdofid/dsp/spectrum.hpp"
 #include "sdofid/estimators/log_decrement.hpp"
 #include "sdofid/fit/decay_fit.hpp"
 #include "sdofid/pipeline/identify.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 
 namespace sdofid {
 namespace {
@@ -377,17 +380,21 @@ DecaySpectrum decay_spectrum(const DecaySignal& sig, const IdentifyOptions& opt)
 
 namespace {
 
-// A pre-trigger shorter than quiet_pre_trigger_end's period: the samples from the record start
-// up to the first one beyond 4 noise std (before the first large excursion), their mean square
-// about their own mean within 6 of its sampling std of the noise's, and that large excursion
-// beyond 6 noise std (an event, not noise). The back-extrapolated decay misfits every
-// pre-trigger sample by about its amplitude, so even a few bias the fit; wrongly skipped, the
-// samples are within the noise band and carry little of the decay: a record ringing at high SNR
-// from its first sample leaves the band within a sample or two, at low SNR its mean square
-// exceeds the noise's over more than half a period.
+// A pre-trigger shorter than quiet_pre_trigger_end's period but at least a quarter of it: the
+// samples from the record start up to the first beyond 4 noise std (before the first large
+// excursion), their mean square about their own mean within 6 of its sampling std of the
+// noise's, then a large excursion beyond 6 noise std (an event, not noise). A decay ringing from
+// its first sample reaches a crest of |x| within a quarter period, so above 4 noise std (12 dB)
+// it leaves the band sooner; below, over a quarter period its mean square exceeds the noise's.
+// (The back-extrapolated decay misfits every pre-trigger sample by about its amplitude: a few
+// such samples bias zeta by tens of percent.)
 std::size_t short_pre_trigger_end(const DecaySignal& sig, const DecaySpectrum& spec) {
-  const double sigma = spec.noise_std;
-  if (!(sigma > 0.0) || !(std::abs(sig.deviation(spec.first_large)) > kEventSigmas * sigma)) return 0;
+  const double sigma = spec.noise_std, f_dom = spec.dominant_hz;
+  if (!(sigma > 0.0) || !std::isfinite(f_dom) ||
+      !(std::abs(sig.deviation(spec.first_large)) > kEventSigmas * sigma)) {
+    return 0;
+  }
+  const double quarter_period = 0.25 * sig.sample_rate_hz / f_dom;
   std::size_t run = 0;
   double sum = 0.0, sum_sq = 0.0;
   for (; run < spec.first_large; ++run) {
@@ -396,10 +403,10 @@ std::size_t short_pre_trigger_end(const DecaySignal& sig, const DecaySpectrum& s
     sum += d;
     sum_sq += d * d;
   }
-  if (run == 0) return 0;
+  const double l = static_cast<double>(run);
+  if (run < 2 || l < quarter_period) return 0;
   // About the stretch's own mean: the record's line, fitted through the decay too, sits a few
   // noise std off a short pre-trigger's level.
-  const double l = static_cast<double>(run);
   const double quiet_sum_sq = l * sigma * sigma * (1.0 + kMeanSquareSigmas * std::sqrt(2.0 / l));
   return sum_sq - sum * sum / l <= quiet_sum_sq ? run : 0;
 }
@@ -840,11 +847,8 @@ std::optional<std::string> frequency_drift_warning(const DecayWindow& w, double 
   const double cycles = fd_fit * (tw.back() - tw.front());
   if (!(f.mode.damping_ratio < 0.3 && cycles >= 4.0)) return std::nullopt;
   const double alpha = f.mode.damping_ratio * kTwoPi * f.mode.natural_frequency_hz;
-  // Where the envelope falls to 35 %, but at least 1.5 cycles in (a heavily damped decay falls
-  // there within fewer), and at most half the window.
-  const double t_envelope = std::max(std::log(1.0 / kDriftSplitEnvelope) / alpha,
-                                     kDriftMinCycles / fd_fit);
-  const double t_split = tw.front() + std::min(0.5 * (tw.back() - tw.front()), t_envelope);
+  const double t_split = std::min(tw.front() + 0.5 * (tw.back() - tw.front()),
+                                  tw.front() + std::log(1.0 / kDriftSplitEnvelope) / alpha);
   const auto split =
       static_cast<std::size_t>(std::lower_bound(tw.begin(), tw.end(), t_split) - tw.begin());
   DecayFitOptions so = fit.options;
@@ -1084,6 +1088,31 @@ void fit_warnings(const TimeFit& tf, const SpectralModes& modes, std::vector<std
   }
 }
 
+// The fit's modes (issue 21, item 6: the identified one with the estimate's own stds), its
+// quality, the physical parameters, the curves and the report line.
+void fit_outputs(Identification& id, const DecayFitResult& f, const Estimate& fit_est,
+                 const DecayWindow& w, const IdentifyOptions& opt) {
+  id.modes = detail::decay_fit_modes(f);
+  for (auto& m : id.modes) {
+    if (m.natural_frequency_hz != f.mode.natural_frequency_hz) continue;
+    m.natural_frequency_hz_std = fit_est.natural_frequency_hz_std;
+    m.damping_ratio_std = fit_est.damping_ratio_std;
+  }
+  id.fit = detail::fit_quality(f);
+  if (opt.mass_kg) {
+    id.physical = physical_parameters(*opt.mass_kg, f.mode.natural_frequency_hz, f.mode.damping_ratio);
+  }
+  if (opt.keep_curves) {
+    id.curves.x.assign(w.t.begin(), w.t.end());
+    id.curves.data.assign(w.x.begin(), w.x.end());
+    id.curves.fit = evaluate_free_decay(f, w.t);
+  }
+  id.report = "free decay of " + id.channel + ": f_n = " + fmt("%.6g", f.mode.natural_frequency_hz) +
+              " Hz, zeta = " + fmt("%.5g", f.mode.damping_ratio) + " (time-domain fit over " +
+              fmt("%.4g", w.t.front()) + " .. " + fmt("%.4g", w.t.back()) + " s, R^2 = " +
+              fmt("%.4f", f.r_squared) + ")";
+}
+
 }  // namespace
 
 Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t channel,
@@ -1123,6 +1152,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   if (Expected<void> q = qualify_decay(w, fs, f, rec.source, id.warnings); !q) {
     return std::unexpected(q.error());
   }
+  if (drift_message) add_suspicion(id, Suspicion::kNonlinear);
   if (drift_message) id.warnings.push_back(std::move(*drift_message));
 
   // The estimates; the time fit is recommended (THEORY.md section 7: it attains the bound).
@@ -1132,31 +1162,19 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
     auto [e, r] = log_decrement_estimates(*ld, peaks, w, sig);
     id.estimates.push_back(std::move(e));
     id.estimates.push_back(std::move(r));
-    if (auto m = amplitude_damping_warning(*ld, f.residual_rms)) id.warnings.push_back(std::move(*m));
+    if (auto m = amplitude_damping_warning(*ld, f.residual_rms)) {
+      id.warnings.push_back(std::move(*m));
+      add_suspicion(id, Suspicion::kNonlinear);
+    }
   }
   if (std::isfinite(spec.dominant_hz) && sv.oscillating) id.estimates.push_back(spectrum_peak_estimate(spec));
   id.recommended = fit_est;
-  // Every mode of the fit (issue 21, item 6); the identified one with the estimate's own stds.
-  id.modes = detail::decay_fit_modes(f);
-  for (auto& m : id.modes) {
-    if (m.natural_frequency_hz != f.mode.natural_frequency_hz) continue;
-    m.natural_frequency_hz_std = fit_est.natural_frequency_hz_std;
-    m.damping_ratio_std = fit_est.damping_ratio_std;
-  }
-  id.fit = detail::fit_quality(f);
+  fit_outputs(id, f, fit_est, w, opt);
   fit_warnings(*tf, modes, id.warnings);
-  if (opt.mass_kg) {
-    id.physical = physical_parameters(*opt.mass_kg, f.mode.natural_frequency_hz, f.mode.damping_ratio);
-  }
-  if (opt.keep_curves) {
-    id.curves.x.assign(w.t.begin(), w.t.end());
-    id.curves.data.assign(w.x.begin(), w.x.end());
-    id.curves.fit = evaluate_free_decay(f, w.t);
-  }
-  id.report = "free decay of " + id.channel + ": f_n = " + fmt("%.6g", f.mode.natural_frequency_hz) +
-              " Hz, zeta = " + fmt("%.5g", f.mode.damping_ratio) + " (time-domain fit over " +
-              fmt("%.4g", w.t.front()) + " .. " + fmt("%.4g", w.t.back()) + " s, R^2 = " +
-              fmt("%.4f", f.r_squared) + ")";
+  // The damping model (pipeline/damping_model.cpp), the noise model and the status rules
+  // (pipeline/qualify.cpp).
+  if (peaks.log_decrement && sv.oscillating) detail::classify_damping(id, *peaks.log_decrement);
+  detail::assess_decay(id, f, w.t, w.x);
   return id;
 }
 

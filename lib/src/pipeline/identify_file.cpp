@@ -6,8 +6,10 @@
 #include "sdofid/io/frf.hpp"
 #include "sdofid/io/gaps.hpp"
 #include "sdofid/pipeline/classify.hpp"
+#include "sdofid/pipeline/hits.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/pipeline/identify_multi.hpp"
+#include "sdofid/pipeline/qualify.hpp"
 #include "sdofid/io/uff.hpp"
 
 namespace sdofid {
@@ -36,7 +38,7 @@ Expected<Identification> from_uff(const std::filesystem::path& path, const FileO
   if (fn.function_type == 1) {
     auto rec = to_time_record(fn, path.string());
     if (!rec) return std::unexpected(rec.error());
-    auto id = identify_free_decay(*rec, 0, o.identify);
+    auto id = identify_decay_record(*rec, 0, o.identify);
     if (id) id->channel = "block " + std::to_string(index + 1);
     return id;
   }
@@ -50,7 +52,7 @@ Expected<Identification> route_time_record(const TimeRecord& rec, const RecordPl
                                            const IdentifyOptions& options) {
   switch (plan.kind) {
     case RecordClass::kFreeDecay:
-      return identify_free_decay(rec, plan.responses.empty() ? 0 : plan.responses.front(), options);
+      return identify_decay_record(rec, plan.responses.empty() ? 0 : plan.responses.front(), options);
     case RecordClass::kMultiResponse:
       return identify_responses(rec, plan, options);
     case RecordClass::kImpact:
@@ -62,10 +64,19 @@ Expected<Identification> route_time_record(const TimeRecord& rec, const RecordPl
                         false, options);
 }
 
-// An input/output record with --input/--output/--frf: input defaults to the first channel,
-// output to the next.
-Expected<Identification> identify_chosen_sweep(const TimeRecord& rec, const FileOptions& o,
-                                               const std::filesystem::path& path) {
+// The classified route (issue 21, item 1: what the record is, from its names and signals),
+// with what each column was taken for where there was a choice, and the status rules.
+Expected<Identification> identify_classified(const TimeRecord& rec, const FileOptions& o) {
+  const RecordPlan plan = classify_record(rec);
+  Expected<Identification> id = route_time_record(rec, plan, o.identify);
+  if (id && rec.channels.size() > 1) id->columns = column_beliefs(plan);
+  if (id) qualify(*id);  // pipeline/qualify.cpp; idempotent
+  return id;
+}
+
+// The sweep's two columns: input defaults to the first channel, output to the next.
+Expected<std::pair<std::size_t, std::size_t>> sweep_columns(const TimeRecord& rec,
+                                                            const FileOptions& o) {
   const std::size_t channels = rec.channels.size();
   std::size_t in = 0, out = 1;
   if (!o.input.empty()) {
@@ -82,34 +93,27 @@ Expected<Identification> identify_chosen_sweep(const TimeRecord& rec, const File
   }
   if (in == out || in >= channels || out >= channels) {
     return make_error(ErrorCode::kInvalidArgument,
-                      "a sweep needs two different columns for input and output", path.string());
+                      "a sweep needs two different columns for input and output", rec.source);
   }
-  return identify_sweep(rec, in, out, o.frf, o.identify);
+  return std::pair{in, out};
 }
 
-// A time record to an identification: the chosen column's free decay, the route its
-// classification names, or the chosen input/output sweep.
-Expected<Identification> identify_time_record(const TimeRecord& rec, const FileOptions& o,
-                                              const std::filesystem::path& path) {
-  const std::size_t channels = rec.channels.size();
+// A time record: the chosen channel's decay, the classified route, or the chosen sweep.
+Expected<Identification> identify_time_record(const TimeRecord& rec, const FileOptions& o) {
   const bool sweep_chosen = !o.input.empty() || !o.output.empty();
-  if (!o.column.empty() || (channels == 1 && (sweep_chosen || o.frf))) {
+  if (!o.column.empty() || (rec.channels.size() == 1 && (sweep_chosen || o.frf))) {
     auto ch = select_channel(rec, o.column);
     if (!ch) return std::unexpected(ch.error());
-    return identify_free_decay(rec, *ch, o.identify);
+    return identify_decay_record(rec, *ch, o.identify);
   }
-  if (!sweep_chosen && !o.frf) {
-    // What the record is, from its names and signals (issue 21, item 1).
-    const RecordPlan plan = classify_record(rec);
-    Expected<Identification> id = route_time_record(rec, plan, o.identify);
-    // What each column was taken for, where there was a choice (two channels or more).
-    if (id && channels > 1) id->columns = column_beliefs(plan);
-    return id;
-  }
-  return identify_chosen_sweep(rec, o, path);
+  if (!sweep_chosen && !o.frf) return identify_classified(rec, o);
+  auto io = sweep_columns(rec, o);
+  if (!io) return std::unexpected(io.error());
+  return identify_sweep(rec, io->first, io->second, o.frf, o.identify);
 }
 
-// A delimited text table: an FRF table, or a time record (its gaps repaired first).
+// A delimited text table: an FRF table, or a time record (its gaps repaired first: the
+// longest gap-free part, io/gaps.hpp; a result from fewer samples than measured is suspect).
 Expected<Identification> from_table(const std::filesystem::path& path, const FileOptions& o) {
   auto table = read_csv(path);
   if (!table) return std::unexpected(table.error());
@@ -124,10 +128,10 @@ Expected<Identification> from_table(const std::filesystem::path& path, const Fil
   if (!rec) return std::unexpected(rec.error());
   auto gaps = bridge_gaps(*rec);
   if (!gaps) return std::unexpected(gaps.error());
-  auto id = identify_time_record(*rec, o, path);
-  if (id && gaps->any()) {  // not all the samples the noise model assumes were measured
+  auto id = identify_time_record(*rec, o);
+  if (id && gaps->any()) {
     id->warnings.push_back(gaps->describe());
-    id->status = Status::kSuspect;
+    add_suspicion(*id, Suspicion::kMissingSamples);
   }
   return id;
 }
@@ -143,6 +147,7 @@ Expected<Identification> identify_file(const std::filesystem::path& path, const 
     return make_error(ErrorCode::kIo, "is a directory, not a record", path.string());
   }
   if (detail::is_uff_file(path)) return from_uff(path, o);
+
   return from_table(path, o);
 }
 
