@@ -22,8 +22,10 @@ set(SDOFID_SOURCES
   src/fit/psd_fit.cpp
   src/fit/sweep.cpp
   src/io/csv.cpp
+  src/io/csv_head.cpp
   src/io/frf.cpp
   src/io/frf_quantity.cpp
+  src/io/gaps.cpp
   src/io/uff.cpp
   src/model/crlb.cpp
   src/model/oscillator.cpp
@@ -51,6 +53,8 @@ set(SDOFID_PRIVATE_HEADERS
   src/dsp/median.hpp
   src/fit/ceres_support.hpp
   src/fit/fit_quality.hpp
+  src/io/csv_head.hpp
+  src/io/csv_text.hpp
   src/io/file_kind.hpp
   src/output/format.hpp
   src/pipeline/damping_model.hpp
@@ -83,6 +87,7 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/io/csv.hpp
   sdofid/io/frf.hpp
   sdofid/io/frf_quantity.hpp
+  sdofid/io/gaps.hpp
   sdofid/io/uff.hpp
   sdofid/model/crlb.hpp
   sdofid/model/oscillator.hpp

@@ -120,7 +120,6 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Refusal{"bad_empty.csv", 4, "empty", ":"},
                       Refusal{"bad_header_only.csv", 4, "no data", ":"},
                       Refusal{"bad_text.csv", 4, "abc", ":3:2:"},
-                      Refusal{"bad_nan.csv", 4, "non-finite", ":52:2:"},
                       Refusal{"bad_time_backwards.csv", 4, "increas", ":72:"},
                       Refusal{"bad_too_short.csv", 4, "too few rows", ":"},
                       Refusal{"bad_ragged.csv", 4, "field", ":3:"},
@@ -128,12 +127,32 @@ INSTANTIATE_TEST_SUITE_P(
                       Refusal{"bad_binary.csv", 4, "binary", ":"},
                       Refusal{"bad_flat.csv", 5, "constant", ":"}));
 
+TEST(Cli, ARecordWithAGapIsAnalysedOnItsLongestGapFreePartAndSaysSo) {
+  // bad_nan.csv: one "nan" cell (row 52, t = 0.50 s) in 200 samples at 100 Hz of a 5.30516 Hz
+  // sine (omega = 100/3 rad/s). The part after it (149 samples) is analysed: suspect, exit 6.
+  const CliRun r = run_cli({shared("cases/bad_nan.csv")});
+  EXPECT_EQ(r.exit_code, 6) << r.err;
+  EXPECT_NE(r.out.find("warning: 1 missing sample(s)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("149 of 200 samples"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("sdof-id: suspect: samples are missing"), std::string::npos) << r.err;
+  const CliRun j = run_cli({shared("cases/bad_nan.csv"), "--json"});
+  EXPECT_EQ(j.exit_code, 6);
+  EXPECT_NE(j.out.find("\"status\": \"suspect\""), std::string::npos) << j.out;
+  EXPECT_NE(j.out.find("\"missing_samples\""), std::string::npos) << j.out;
+  EXPECT_NE(j.out.find("5.3051"), std::string::npos) << j.out;
+}
+
 TEST(Cli, MissingFileDirectoryAndUsageErrors) {
   CliRun r = run_cli({"/nonexistent/decay.csv"});
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("/nonexistent/decay.csv"), std::string::npos);
+  // A directory without its trailing slash is the batch of its records, as with the slash
+  // (issue 23 item 3): the same table and the same worst exit code.
   r = run_cli({shared("cases")});
-  EXPECT_EQ(r.exit_code, 3) << r.err;
+  const CliRun slash = run_cli({shared("cases") + "/"});
+  EXPECT_EQ(r.exit_code, slash.exit_code) << r.err;
+  EXPECT_EQ(r.out, slash.out);
+  EXPECT_NE(r.err.find("of 46 records failed"), std::string::npos) << r.err;
   r = run_cli({shared("cases/decay_00.csv"), "--band", "300:150"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--band"), std::string::npos);

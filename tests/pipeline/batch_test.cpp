@@ -7,6 +7,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -61,7 +62,7 @@ std::vector<std::string> lines_of(const std::string& s) {
   return out;
 }
 
-const std::vector<fs::path> kMixed{shared("cases/decay_03.csv"), shared("cases/bad_nan.csv"),
+const std::vector<fs::path> kMixed{shared("cases/decay_03.csv"), shared("cases/bad_text.csv"),
                                    shared("cases/frf_receptance.csv"), "/nonexistent/x.csv",
                                    shared("cases/decay_05.csv")};
 
@@ -84,7 +85,8 @@ TEST(Batch, BadRecordsAreReportedAndTheOthersGoOnInInputOrder) {
   ASSERT_FALSE(items[3].result.has_value());
   ASSERT_TRUE(items[4].result.has_value());
   EXPECT_EQ(items[1].result.error().code, ErrorCode::kMalformedInput);
-  EXPECT_EQ(items[1].result.error().line, 52u);
+  EXPECT_EQ(items[1].result.error().line, 3u);  // bad_text.csv: "abc" in row 3, column 2
+  EXPECT_EQ(items[1].result.error().column, 2u);
   EXPECT_EQ(items[3].result.error().code, ErrorCode::kIo);
   EXPECT_EQ(items[3].result.error().file, "/nonexistent/x.csv");
   // Truth from cases/manifest.json (decay_03: f_n 47.8704 Hz, zeta 0.03645).
@@ -97,6 +99,23 @@ TEST(Batch, BadRecordsAreReportedAndTheOthersGoOnInInputOrder) {
   EXPECT_EQ(batch_exit_code(items), 4);
   EXPECT_EQ(batch_exit_code(std::span(items).first(1)), 0);
   EXPECT_EQ(batch_exit_code(std::span(items).subspan(3, 1)), 3);
+}
+
+TEST(Batch, ARecordWithAGapIsIdentifiedAsSuspectAndSaysSo) {
+  // bad_nan.csv: one "nan" cell in row 52 (t = 0.50 s) of 200 samples at 100 Hz. The longest
+  // gap-free part (t = 0.51 .. 1.99 s, 149 samples) is analysed; the record is suspect (exit 6).
+  const std::vector<fs::path> paths{shared("cases/decay_03.csv"), shared("cases/bad_nan.csv")};
+  const auto items = identify_batch(paths, FileOptions{}, 1);
+  ASSERT_EQ(items.size(), 2u);
+  ASSERT_TRUE(items[1].result.has_value()) << items[1].result.error().to_string();
+  EXPECT_EQ(items[1].result->status, Status::kSuspect);
+  const auto& w = items[1].result->warnings;
+  EXPECT_TRUE(std::ranges::any_of(w, [](const std::string& s) {
+    return s.find("1 missing sample") != std::string::npos &&
+           s.find("149 of 200 samples") != std::string::npos;
+  }));
+  EXPECT_EQ(batch_exit_code(items), 6);
+  EXPECT_EQ(batch_exit_code(std::span(items).first(1)), 0);
 }
 
 TEST(Batch, ParallelRunGivesTheSerialAnswers) {
@@ -199,7 +218,7 @@ TEST(Batch, SummaryCsvHasOneRowPerRecord) {
   EXPECT_NEAR(std::stod(f[4]), items[0].result->recommended.damping_ratio, 1e-9);
   // The bad rows name their error (quotes in the message doubled, the field quoted).
   EXPECT_NE(rows[2].find(",error,"), std::string::npos) << rows[2];
-  EXPECT_NE(rows[2].find("bad_nan.csv:52:2: non-finite value \"\"nan\"\""), std::string::npos)
+  EXPECT_NE(rows[2].find("bad_text.csv:3:2: not a number: \"\"abc\"\""), std::string::npos)
       << rows[2];
   EXPECT_NE(rows[4].find(",error,/nonexistent/x.csv: no such file"), std::string::npos) << rows[4];
 }
@@ -214,7 +233,7 @@ TEST(Batch, TableLinesAndJsonLines) {
   EXPECT_NE(ok.find("ok"), std::string::npos);
   const std::string bad = format_batch_line(items[1], w);
   EXPECT_NE(bad.find("error (exit 4): "), std::string::npos) << bad;
-  EXPECT_NE(bad.find("bad_nan.csv:52:2:"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("bad_text.csv:3:2:"), std::string::npos) << bad;
   // Columns line up with the header.
   EXPECT_EQ(format_batch_header(w).find("kind"), ok.find("free_decay"));
   const std::string j = batch_json_line(items[1]);

@@ -380,6 +380,37 @@ DecaySpectrum decay_spectrum(const DecaySignal& sig, const IdentifyOptions& opt)
 
 namespace {
 
+// A pre-trigger shorter than quiet_pre_trigger_end's period but at least a quarter of it: the
+// samples from the record start up to the first beyond 4 noise std (before the first large
+// excursion), their mean square about their own mean within 6 of its sampling std of the
+// noise's, then a large excursion beyond 6 noise std (an event, not noise). A decay ringing from
+// its first sample reaches a crest of |x| within a quarter period, so above 4 noise std (12 dB)
+// it leaves the band sooner; below, over a quarter period its mean square exceeds the noise's.
+// (The back-extrapolated decay misfits every pre-trigger sample by about its amplitude: a few
+// such samples bias zeta by tens of percent.)
+std::size_t short_pre_trigger_end(const DecaySignal& sig, const DecaySpectrum& spec) {
+  const double sigma = spec.noise_std, f_dom = spec.dominant_hz;
+  if (!(sigma > 0.0) || !std::isfinite(f_dom) ||
+      !(std::abs(sig.deviation(spec.first_large)) > kEventSigmas * sigma)) {
+    return 0;
+  }
+  const double quarter_period = 0.25 * sig.sample_rate_hz / f_dom;
+  std::size_t run = 0;
+  double sum = 0.0, sum_sq = 0.0;
+  for (; run < spec.first_large; ++run) {
+    const double d = sig.deviation(run);
+    if (!(std::abs(d) < kQuietSigmas * sigma)) break;
+    sum += d;
+    sum_sq += d * d;
+  }
+  const double l = static_cast<double>(run);
+  if (run < 2 || l < quarter_period) return 0;
+  // About the stretch's own mean: the record's line, fitted through the decay too, sits a few
+  // noise std off a short pre-trigger's level.
+  const double quiet_sum_sq = l * sigma * sigma * (1.0 + kMeanSquareSigmas * std::sqrt(2.0 / l));
+  return sum_sq - sum * sum / l <= quiet_sum_sq ? run : 0;
+}
+
 // Back from the first large excursion to the end of the last quiet stretch (a pre-trigger: at
 // least a period, or 16 samples, all within 4 noise std of the equilibrium, and their mean
 // square within 6 of its sampling std, sigma^2 sqrt(2 / L), of the noise's: at 10 dB SNR a
@@ -408,6 +439,7 @@ std::size_t quiet_pre_trigger_end(const DecaySignal& sig, const DecaySpectrum& s
     }
     if (run >= need && sum_sq <= quiet_sum_sq) release = i + 1;
   }
+  if (release == 0) release = short_pre_trigger_end(sig, spec);
   return release;
 }
 

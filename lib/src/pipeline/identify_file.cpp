@@ -9,6 +9,7 @@
 #include "io/file_kind.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
+#include "sdofid/io/gaps.hpp"
 #include "sdofid/pipeline/ambient.hpp"
 #include "sdofid/pipeline/classify.hpp"
 #include "sdofid/pipeline/hits.hpp"
@@ -219,6 +220,30 @@ Expected<Identification> from_uff(const std::filesystem::path& path, const FileO
 }
 
 
+// A delimited text table: an FRF table, or a time record (its gaps repaired first: the
+// longest gap-free part, io/gaps.hpp; a result from fewer samples than measured is suspect).
+Expected<Identification> from_table(const std::filesystem::path& path, const FileOptions& o) {
+  auto table = read_csv(path);
+  if (!table) return std::unexpected(table.error());
+  if (looks_like_frf_table(*table)) {
+    auto frf = to_frf_record(*table, o.column);
+    if (!frf) return std::unexpected(frf.error());
+    return identify_frf(*frf, o.identify);
+  }
+  TimeRecordOptions to;
+  to.sample_rate_hz = o.sample_rate_hz;
+  auto rec = to_time_record(std::move(*table), to);
+  if (!rec) return std::unexpected(rec.error());
+  auto gaps = bridge_gaps(*rec);
+  if (!gaps) return std::unexpected(gaps.error());
+  auto id = from_time_record(*rec, o);
+  if (id && gaps->any()) {
+    id->warnings.push_back(gaps->describe());
+    add_suspicion(*id, Suspicion::kMissingSamples);
+  }
+  return id;
+}
+
 }  // namespace
 
 Expected<Identification> identify_file(const std::filesystem::path& path, const FileOptions& o) {
@@ -231,19 +256,7 @@ Expected<Identification> identify_file(const std::filesystem::path& path, const 
   }
   if (detail::is_uff_file(path)) return from_uff(path, o);
 
-  auto table = read_csv(path);
-  if (!table) return std::unexpected(table.error());
-  if (looks_like_frf_table(*table)) {
-    auto frf = to_frf_record(*table, o.column);
-    if (!frf) return std::unexpected(frf.error());
-    return identify_frf(*frf, o.identify);
-  }
-
-  TimeRecordOptions to;
-  to.sample_rate_hz = o.sample_rate_hz;
-  auto rec = to_time_record(std::move(*table), to);
-  if (!rec) return std::unexpected(rec.error());
-  return from_time_record(*rec, o);
+  return from_table(path, o);
 }
 
 }  // namespace sdofid

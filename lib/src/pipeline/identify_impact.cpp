@@ -71,7 +71,7 @@ TimeRecord tail_of(const TimeRecord& rec, std::size_t from) {
   const auto off = static_cast<std::ptrdiff_t>(from);
   t.time_s.assign(rec.time_s.begin() + off, rec.time_s.end());
   for (const auto& c : rec.channels) {
-    Channel ch{c.name, c.file_column, {}};
+    Channel ch{c.name, c.file_column, {}, c.unit};
     ch.values.assign(c.values.begin() + std::min(off, static_cast<std::ptrdiff_t>(c.values.size())),
                      c.values.end());
     t.channels.push_back(std::move(ch));

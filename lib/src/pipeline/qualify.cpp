@@ -44,6 +44,7 @@ std::string_view suspicion_code(Suspicion s) noexcept {
     case Suspicion::kNoResonanceInBand: return "no_resonance_in_band";
     case Suspicion::kHitsDisagree: return "hits_disagree";
     case Suspicion::kModelAmbiguous: return "model_ambiguous";
+    case Suspicion::kMissingSamples: return "missing_samples";
     case Suspicion::kRecordTooShort: return "record_too_short";
     case Suspicion::kSpectralRdDisagree: return "spectral_rd_disagree";
   }
@@ -80,6 +81,9 @@ std::string_view suspicion_text(Suspicion s) noexcept {
     case Suspicion::kModelAmbiguous:
       return "suspect: the FRF's shape is not known and the shapes that fit alike give different "
              "poles";
+    case Suspicion::kMissingSamples:
+      return "suspect: samples are missing (empty or NaN cells): only the longest gap-free part "
+             "was analysed";
     case Suspicion::kRecordTooShort:
       return "suspect: the record is too short for the damping it shows (the ambient "
              "record-length rule): its standard errors are optimistic";
