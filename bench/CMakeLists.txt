@@ -14,6 +14,10 @@ endforeach()
 add_executable(bench_accuracy accuracy.cpp)
 target_link_libraries(bench_accuracy PRIVATE sdofid Threads::Threads)
 
+# Coverage of the reported 95 % intervals under AR(1) and multiplicative noise (issue 22 item 2).
+add_executable(bench_coverage coverage.cpp)
+target_link_libraries(bench_coverage PRIVATE sdofid)
+
 # Speed and memory of `sdof-id FILE --json` against pandas.read_csv, and the library's stages.
 add_executable(bench_speed speed.cpp)
 target_link_libraries(bench_speed PRIVATE sdofid nlohmann_json::nlohmann_json)
@@ -31,7 +35,10 @@ if(SDOFID_BUILD_TESTS)
   add_test(NAME bench_speed_smoke
            COMMAND bench_speed --sdof-id $<TARGET_FILE:sdof-id> --quick --check --tmpdir ${smoke_dir}
                    --markdown ${smoke_dir}/speed.md --svg-dir ${smoke_dir})
-  set_tests_properties(bench_accuracy_smoke bench_speed_smoke PROPERTIES LABELS bench TIMEOUT 300)
+  # 5 records per configuration: the bench runs (its numbers: bench/RESULTS.md, 200 per row).
+  add_test(NAME bench_coverage_smoke COMMAND bench_coverage --reps 5)
+  set_tests_properties(bench_accuracy_smoke bench_speed_smoke bench_coverage_smoke
+                       PROPERTIES LABELS bench TIMEOUT 300)
   if(TARGET csv_bench)
     add_test(NAME csv_bench_smoke COMMAND csv_bench --benchmark_min_time=0.01)
     set_tests_properties(csv_bench_smoke PROPERTIES LABELS bench TIMEOUT 300)

@@ -96,4 +96,53 @@ int iterations(const ceres::Solver::Summary& summary) {
   return summary.num_successful_steps + summary.num_unsuccessful_steps;
 }
 
+namespace {
+
+// The Jacobian of the problem's residuals with respect to `blocks`, dense; nothing when a value
+// is not finite.
+std::optional<Eigen::MatrixXd> dense_jacobian(ceres::Problem& problem,
+                                              const std::vector<double*>& blocks,
+                                              std::vector<double>& residuals) {
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = blocks;
+  double cost = 0.0;
+  ceres::CRSMatrix jc;
+  if (!problem.Evaluate(eo, &cost, &residuals, nullptr, &jc)) return std::nullopt;
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(jc.num_rows, jc.num_cols);
+  for (int i = 0; i < jc.num_rows; ++i)
+    for (int k = jc.rows[i]; k < jc.rows[i + 1]; ++k) j(i, jc.cols[k]) = jc.values[k];
+  const auto finite = [](double v) { return std::isfinite(v); };
+  if (!j.allFinite() || !std::all_of(residuals.begin(), residuals.end(), finite))
+    return std::nullopt;
+  return j;
+}
+
+}  // namespace
+
+std::optional<Eigen::MatrixXd> sandwich_covariance(ceres::Problem& problem,
+                                                   const std::vector<double*>& blocks,
+                                                   int group_size,
+                                                   std::vector<double>* residuals) {
+  std::vector<double> r;
+  const std::optional<Eigen::MatrixXd> jac = dense_jacobian(problem, blocks, r);
+  if (residuals != nullptr) *residuals = r;
+  if (!jac || group_size < 1 || jac->rows() % group_size != 0) return std::nullopt;
+  const Eigen::MatrixXd& j = *jac;
+  const Eigen::MatrixXd a_inv =
+      Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(j.transpose() * j).pseudoInverse();
+  Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(j.cols(), j.cols());
+  const Eigen::Index gs = group_size;
+  for (Eigen::Index g = 0; g < j.rows(); g += gs) {
+    const Eigen::MatrixXd jg = j.middleRows(g, gs);
+    const Eigen::Map<const Eigen::VectorXd> rg(r.data() + g, gs);
+    const Eigen::MatrixXd h = jg * a_inv * jg.transpose();
+    Eigen::VectorXd e = rg;
+    if (h.diagonal().maxCoeff() < kMaxGroupLeverage)
+      e = (Eigen::MatrixXd::Identity(gs, gs) - h).partialPivLu().solve(rg);
+    const Eigen::VectorXd v = jg.transpose() * e;
+    meat += v * v.transpose();
+  }
+  return a_inv * meat * a_inv;
+}
+
 }  // namespace sdofid::detail

@@ -14,7 +14,10 @@
 // errors; R^2 and NRMSE are NaN where the data are constant (SST = 0: undefined).
 #pragma once
 
+#include <Eigen/Dense>
 #include <ceres/ceres.h>
+
+#include <optional>
 
 #include <utility>
 #include <vector>
@@ -73,6 +76,25 @@ bool compute_covariance(ceres::Covariance& covariance,
 bool compute_covariance(ceres::Covariance& covariance,
                         const std::vector<std::pair<const double*, const double*>>& blocks,
                         ceres::Problem& problem);
+
+/// The heteroscedasticity-consistent ("sandwich") covariance of a least-squares estimate at the
+/// problem's current parameters, over the parameters of `blocks` in their order:
+///   C = A^+ (sum_g J_g^T e_g e_g^T J_g) A^+,  A = J^T J,  e_g = (I - J_g A^+ J_g^T)^-1 r_g,
+/// the sum over groups g of `group_size` consecutive residuals (an FRF line's real and imaginary
+/// parts: one observation), e_g the jackknife-like (HC3 / CR3) leverage correction of the
+/// group's residuals, without which lines of high leverage (the few at a sharp resonance) make
+/// C too small. It agrees with s^2 A^-1 under constant noise and holds where the noise grows with
+/// the signal (multiplicative FRF noise, issue 22 item 2), where s^2 A^-1 does not. Nothing when
+/// the Jacobian is not finite or the residual count is not a multiple of group_size.
+/// `residuals` (when not null) receives the residuals at which it was evaluated.
+std::optional<Eigen::MatrixXd> sandwich_covariance(ceres::Problem& problem,
+                                                   const std::vector<double*>& blocks,
+                                                   int group_size,
+                                                   std::vector<double>* residuals = nullptr);
+
+/// A group whose leverage exceeds this (the observation alone fixes a direction of the fit)
+/// keeps its raw residual: (1 - h)^-1 would grow without bound.
+inline constexpr double kMaxGroupLeverage = 0.99;
 
 /// The fit-quality numbers of a least-squares fit.
 struct QualityNumbers {

@@ -19,6 +19,14 @@ using Complex = std::complex<double>;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMaxDamping = 3.0;
 constexpr double kMinDamping = 1e-8;
+// chi^2(1) beyond 10.83 has probability 0.1 % under constant noise (chi^2 table): the
+// Breusch-Pagan test's level, so that white-noise FRFs keep s^2 (J^T J)^-1 (the bound-attaining
+// standard errors) in 999 of 1000.
+constexpr double kHeteroscedasticChi2 = 10.83;
+// A sandwich standard error over twice the classical one (variance 4x) is no scatter of the
+// sandwich under constant noise (its mean std ratio there is 1.0-1.4: frf_fit_test's
+// efficiency configurations), but the noise's growth with |H|.
+constexpr double kSandwichRatio = 2.0;
 
 // shape(Omega; zeta) = N / D and its derivatives, D = 1 - Omega^2 + i 2 zeta Omega (section 4).
 struct ShapeEval {
@@ -473,6 +481,49 @@ void gain_std(const Data& d, const Blocks& b, const double* cg, double s2, FrfFi
   r.gain_phase_std_rad = std::sqrt(std::max(0.0, vp * s2));
 }
 
+// Koenker's studentised Breusch-Pagan test that the noise grows with |H|: n R^2 of the
+// regression of each line's squared residual on |H|^2 (the data's), chi^2(1) under constant
+// noise; beyond kHeteroscedasticChi2 the noise is taken as growing with the signal.
+bool noise_grows_with_magnitude(const Data& d, const std::vector<double>& r, std::size_t gs) {
+  const std::size_t n = d.y.size();
+  if (r.size() != n * gs || n < 3) return false;
+  double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double x = std::norm(d.y[j]);
+    double u = 0;
+    for (std::size_t k = 0; k < gs; ++k) u += r[gs * j + k] * r[gs * j + k];
+    sx += x, sy += u, sxx += x * x, syy += u * u, sxy += x * u;
+  }
+  const double nn = static_cast<double>(n);
+  const double cxx = sxx - sx * sx / nn, cyy = syy - sy * sy / nn, cxy = sxy - sx * sy / nn;
+  if (!(cxx > 0.0) || !(cyy > 0.0) || !(cxy > 0.0)) return false;
+  return nn * cxy * cxy / (cxx * cyy) > kHeteroscedasticChi2;
+}
+
+// Where the noise grows with |H| (multiplicative noise: the Breusch-Pagan test fires, or, with
+// too few lines at a sharp resonance for that test, the sandwich's std exceeds kSandwichRatio
+// times the classical one), s^2 (J^T J)^-1 understates the
+// standard errors of f_n and zeta (the lines at the resonance carry both the information and
+// the most noise): they are then the larger of it and the sandwich's
+// (detail::sandwich_covariance, one group per line; bench/coverage.cpp measures both).
+void widen_by_sandwich(const Data& d, Blocks& b, ceres::Problem& problem, FrfFitResult& r) {
+  std::vector<double*> blocks = {b.theta.data(), b.gain.data()};
+  if (d.upper) blocks.push_back(b.upper.data());
+  if (d.lower) blocks.push_back(b.lower.data());
+  const int gs = d.magnitude ? 1 : 2;
+  std::vector<double> res;
+  const auto c = detail::sandwich_covariance(problem, blocks, gs, &res);
+  if (!c || !((*c)(0, 0) >= 0.0) || !((*c)(1, 1) >= 0.0)) return;
+  const double fn_std = r.natural_frequency_hz * std::sqrt((*c)(0, 0));
+  const double z_std = r.damping_ratio * std::sqrt((*c)(1, 1));
+  const bool far_apart = fn_std > kSandwichRatio * r.natural_frequency_hz_std ||
+                         z_std > kSandwichRatio * r.damping_ratio_std;
+  if (!far_apart && !noise_grows_with_magnitude(d, res, static_cast<std::size_t>(gs))) return;
+  r.heteroscedastic = true;
+  r.natural_frequency_hz_std = std::max(r.natural_frequency_hz_std, fn_std);
+  r.damping_ratio_std = std::max(r.damping_ratio_std, z_std);
+}
+
 // Standard errors: Ceres covariance (J^T J)^-1 times the residual variance 2 cost / (m - p).
 void standard_errors(const Data& d, Blocks& b, const FitSize& size, ceres::Problem& problem,
                      const ceres::Solver::Summary& summary, FrfFitResult& r) {
@@ -488,6 +539,7 @@ void standard_errors(const Data& d, Blocks& b, const FitSize& size, ceres::Probl
   r.covariance_ok = true;
   r.natural_frequency_hz_std = r.natural_frequency_hz * std::sqrt(ct[0] * s2);
   r.damping_ratio_std = r.damping_ratio * std::sqrt(ct[3] * s2);
+  widen_by_sandwich(d, b, problem, r);
   r.correlation_fn_zeta = ct[0] > 0.0 && ct[3] > 0.0 ? ct[1] / std::sqrt(ct[0] * ct[3]) : kNan;
   gain_std(d, b, cg, s2, r);
 }

@@ -63,6 +63,9 @@ struct FrfFitResult {
   bool conjugate = false;
   bool converged = false;
   bool covariance_ok = false;  ///< false: standard errors could not be computed (NaN)
+  /// The residuals grow with |H| (a Breusch-Pagan test): the standard errors of f_n and zeta are
+  /// then the larger of s^2 (J^T J)^-1's and the heteroscedasticity-consistent sandwich's.
+  bool heteroscedastic = false;
   std::string termination;     ///< solver message
   int iterations = 0;
   std::size_t residuals = 0;  ///< 2 per line (1 per line for magnitude-only fits)
