@@ -52,15 +52,14 @@ bool ends_with_slash(const std::string& s) {
   return !s.empty() && s.back() == '/';
 }
 
-// The records named on the command line: a directory written with a trailing '/' stands for
-// every *.csv, *.uff and *.unv in it, sorted; anything else is taken as a record (a directory
-// without the '/' is then refused by identify_file, as before).
+// The records named on the command line: a directory, with or without a trailing '/', stands
+// for every record in it (list_records), sorted; anything else is taken as a record.
 sdofid::Expected<std::vector<fs::path>> expand_inputs(const std::vector<std::string>& args,
                                                       bool& any_directory) {
   std::vector<fs::path> out;
   for (const std::string& a : args) {
     std::error_code ec;
-    if (ends_with_slash(a) && fs::is_directory(a, ec)) {
+    if (fs::is_directory(a, ec)) {
       any_directory = true;
       auto list = sdofid::list_records(a);
       if (!list) return std::unexpected(list.error());

@@ -44,6 +44,7 @@ std::string_view suspicion_code(Suspicion s) noexcept {
     case Suspicion::kNoResonanceInBand: return "no_resonance_in_band";
     case Suspicion::kHitsDisagree: return "hits_disagree";
     case Suspicion::kModelAmbiguous: return "model_ambiguous";
+    case Suspicion::kMissingSamples: return "missing_samples";
   }
   return "unknown";
 }
@@ -78,6 +79,9 @@ std::string_view suspicion_text(Suspicion s) noexcept {
     case Suspicion::kModelAmbiguous:
       return "suspect: the FRF's shape is not known and the shapes that fit alike give different "
              "poles";
+    case Suspicion::kMissingSamples:
+      return "suspect: samples are missing (empty or NaN cells): only the longest gap-free part "
+             "was analysed";
   }
   return "suspect";
 }
