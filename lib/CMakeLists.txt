@@ -1,6 +1,9 @@
 # The library's sources, by stage (docs/ARCHITECTURE.md): core types, io (loaders), dsp,
 # model, estimators, fit, pipeline (classification, routes, batch), output (JSON, text, SVG),
 # capi. Listed, not globbed: a new file is a decision the build file records.
+# Loaders' libraries (issue 23): libsndfile for sound files (Debian libsndfile1-dev).
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET GLOBAL sndfile)
+
 set(SDOFID_SOURCES
   src/capi/c_api.cpp
   src/core/error.cpp
@@ -23,6 +26,7 @@ set(SDOFID_SOURCES
   src/io/frf.cpp
   src/io/frf_quantity.cpp
   src/io/gaps.cpp
+  src/io/sound.cpp
   src/io/uff.cpp
   src/model/crlb.cpp
   src/model/oscillator.cpp
@@ -81,6 +85,7 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/io/frf.hpp
   sdofid/io/frf_quantity.hpp
   sdofid/io/gaps.hpp
+  sdofid/io/sound.hpp
   sdofid/io/uff.hpp
   sdofid/model/crlb.hpp
   sdofid/model/oscillator.hpp
@@ -132,7 +137,7 @@ target_include_directories(sdofid_objects
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Ceres, FFTW, Eigen and nlohmann_json are private: the public headers use none of them.
 target_link_libraries(sdofid_objects PRIVATE Ceres::ceres Eigen3::Eigen PkgConfig::FFTW3
-                      nlohmann_json::nlohmann_json Threads::Threads)
+                      PkgConfig::SNDFILE nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_features(sdofid_objects PUBLIC cxx_std_23)
 target_compile_definitions(sdofid_objects PRIVATE SDOFID_BUILDING
                            SDOFID_VERSION_STRING="${PROJECT_VERSION}")
@@ -152,7 +157,8 @@ foreach(lib sdofid sdofid_shared)
   target_include_directories(${lib} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_features(${lib} PUBLIC cxx_std_23)
-  target_link_libraries(${lib} PRIVATE Ceres::ceres PkgConfig::FFTW3 Threads::Threads)
+  target_link_libraries(${lib} PRIVATE Ceres::ceres PkgConfig::FFTW3 PkgConfig::SNDFILE
+                        Threads::Threads)
   set_target_properties(${lib} PROPERTIES OUTPUT_NAME sdofid)
 endforeach()
 set_target_properties(sdofid PROPERTIES EXPORT_NAME sdofid_static POSITION_INDEPENDENT_CODE ON)

@@ -34,7 +34,8 @@ if(_static_ok)
       set(_static_ok OFF)
     endif()
   endforeach()
-  # Shipped only as shared libraries: METIS (for CHOLMOD) and libunwind (for glog).
+  # Shipped only as shared libraries: METIS (for CHOLMOD), libunwind (for glog) and libsndfile
+  # (the sound loader; linked below through its pkg-config target).
   find_library(SDOFID_METIS_SO NAMES metis libmetis.so.5)
   find_library(SDOFID_UNWIND_SO NAMES unwind)
   if(NOT SDOFID_METIS_SO OR NOT SDOFID_UNWIND_SO)
@@ -48,7 +49,8 @@ if(_static_ok)
   target_include_directories(sdof-id PRIVATE ${PROJECT_SOURCE_DIR}/lib/include)
   target_link_libraries(sdof-id PRIVATE CLI11::CLI11 $<TARGET_FILE:sdofid>
                         -Wl,--start-group ${_archives} -Wl,--end-group
-                        ${SDOFID_METIS_SO} ${SDOFID_UNWIND_SO} Threads::Threads m)
+                        ${SDOFID_METIS_SO} ${SDOFID_UNWIND_SO} PkgConfig::SNDFILE
+                        Threads::Threads m)
   target_link_options(sdof-id PRIVATE -static-libstdc++)
 else()
   message(STATUS "sdof-id: linked against shared libraries (SDOFID_STATIC_CLI off, or an archive "

@@ -21,6 +21,7 @@
 #include "sdofid/io/frf.hpp"
 #include "sdofid/io/frf_quantity.hpp"
 #include "sdofid/io/gaps.hpp"
+#include "sdofid/io/sound.hpp"
 #include "sdofid/io/uff.hpp"
 #include "sdofid/model/crlb.hpp"
 #include "sdofid/model/oscillator.hpp"

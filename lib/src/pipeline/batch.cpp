@@ -21,6 +21,7 @@
 #include "output/format.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/gaps.hpp"
+#include "sdofid/io/sound.hpp"
 #include "sdofid/io/frf.hpp"
 #include "sdofid/output/report.hpp"
 #include "sdofid/fit/sweep.hpp"
@@ -188,8 +189,14 @@ std::vector<BatchItem> identify_batch(std::span<const std::filesystem::path> pat
 }
 
 namespace {
-// load_time_record with its gaps repaired as identify_file repairs them.
+// load_time_record with its gaps repaired as identify_file repairs them (a sound file as
+// read_sound reads it).
 Expected<TimeRecord> load_gap_free(const std::filesystem::path& path, const TimeRecordOptions& to) {
+  if (is_sound_file(path)) {
+    auto sound = read_sound(path);
+    if (!sound) return std::unexpected(sound.error());
+    return std::move(sound->record);
+  }
   auto rec = load_time_record(path, to);
   if (!rec) return rec;
   if (auto gaps = bridge_gaps(*rec); !gaps) return std::unexpected(gaps.error());
@@ -260,11 +267,12 @@ Expected<std::vector<std::filesystem::path>> list_records(const std::filesystem:
     if (ec)
       return make_error(ErrorCode::kIo, "cannot list the directory: " + ec.message(), dir.string());
     const std::string e = detail::lower_extension(it->path());
-    if ((e == ".csv" || e == ".uff" || e == ".unv") && it->is_regular_file(ec))
+    if ((e == ".csv" || e == ".uff" || e == ".unv" || is_sound_file(it->path())) &&
+        it->is_regular_file(ec))
       out.push_back(it->path());
   }
   if (out.empty())
-    return make_error(ErrorCode::kIo, "the directory holds no record (*.csv, *.uff, *.unv)",
+    return make_error(ErrorCode::kIo, "the directory holds no record (*.csv, *.uff, *.unv, *.wav, *.flac, ...)",
                       dir.string());
   std::sort(out.begin(), out.end());
   return out;

@@ -2,9 +2,11 @@
 #include <string>
 
 #include "io/file_kind.hpp"
+#include "output/format.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
 #include "sdofid/io/gaps.hpp"
+#include "sdofid/io/sound.hpp"
 #include "sdofid/pipeline/classify.hpp"
 #include "sdofid/pipeline/hits.hpp"
 #include "sdofid/pipeline/identify.hpp"
@@ -136,6 +138,20 @@ Expected<Identification> from_table(const std::filesystem::path& path, const Fil
   return id;
 }
 
+// A sound file (io/sound.hpp): its header's rate; how its samples were scaled is reported.
+Expected<Identification> from_sound(const std::filesystem::path& path, const FileOptions& o) {
+  auto sound = read_sound(path);
+  if (!sound) return std::unexpected(sound.error());
+  auto id = identify_time_record(sound->record, o);
+  if (!id) return id;
+  id->warnings.push_back(sound->describe());
+  if (o.sample_rate_hz) {
+    id->warnings.push_back("--fs does not apply: the sound file's header states the sample rate (" +
+                           detail::significant(sound->record.sample_rate_hz, 6) + " Hz)");
+  }
+  return id;
+}
+
 }  // namespace
 
 Expected<Identification> identify_file(const std::filesystem::path& path, const FileOptions& o) {
@@ -147,6 +163,7 @@ Expected<Identification> identify_file(const std::filesystem::path& path, const 
     return make_error(ErrorCode::kIo, "is a directory, not a record", path.string());
   }
   if (detail::is_uff_file(path)) return from_uff(path, o);
+  if (is_sound_file(path)) return from_sound(path, o);
 
   return from_table(path, o);
 }
