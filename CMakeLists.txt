@@ -13,6 +13,10 @@ endif()
 option(SDOFID_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SDOFID_BUILD_BENCH "Build the benchmarks under bench/" ON)
 option(SDOFID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# libFuzzer harnesses (tests/fuzz/README.md): clang only (Debian's clang-19; clang 14 cannot
+# compile GCC 12's <expected>), in a build directory of their own. Everything is instrumented
+# for coverage (fuzzer-no-link) and built with ASan + UBSan; only the harnesses link libFuzzer.
+option(SDOFID_FUZZ "Build the libFuzzer harnesses under tests/fuzz (clang, ASan + UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra)
 # GCC 12 reports a false -Wrestrict inside libstdc++ for std::string concatenation (GCC PR 105329).
@@ -21,6 +25,17 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 if(SDOFID_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SDOFID_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SDOFID_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-19 "
+                        "-DCMAKE_C_COMPILER=clang-19)")
+  endif()
+  # -O1 and line tables only (as OSS-Fuzz builds): the Ceres templates compile in a fraction of
+  # the time of -O2 -g, and reports still name file and line. Assertions stay on (no NDEBUG).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -O1 -gline-tables-only -UNDEBUG)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -42,6 +57,9 @@ if(SDOFID_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(SDOFID_FUZZ OR SDOFID_BUILD_TESTS)
+  add_subdirectory(tests/fuzz)  # the harnesses: libFuzzer targets, or the regression test's
 endif()
 if(SDOFID_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

@@ -24,6 +24,7 @@ set(SDOFID_SOURCES
   src/output/report.cpp
   src/pipeline/api.cpp
   src/pipeline/batch.cpp
+  src/pipeline/check_options.cpp
   src/pipeline/identify_decay.cpp
   src/pipeline/identify_file.cpp
   src/pipeline/identify_frf.cpp
@@ -35,7 +36,8 @@ set(SDOFID_PRIVATE_HEADERS
   src/fit/ceres_support.hpp
   src/fit/fit_quality.hpp
   src/io/file_kind.hpp
-  src/output/format.hpp)
+  src/output/format.hpp
+  src/pipeline/check_options.hpp)
 list(TRANSFORM SDOFID_PRIVATE_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 # The public C++ headers (installed under include/sdofid/<stage>/); sdofid/sdofid.hpp forwards
 # every one of them.

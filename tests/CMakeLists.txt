@@ -32,3 +32,10 @@ if(SYSTEM_PYTHON3)
            COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.py $<TARGET_FILE:sdof-id> check)
   set_tests_properties(golden_outputs PROPERTIES TIMEOUT 900)
 endif()
+
+# The fuzz harnesses over the committed corpus and every reproducer (tests/fuzz/README.md).
+if(TARGET fuzz_regressions_test)
+  target_link_libraries(fuzz_regressions_test PRIVATE sdofid_fuzz_harness)
+  target_compile_definitions(fuzz_regressions_test PRIVATE
+                             SDOFID_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+endif()

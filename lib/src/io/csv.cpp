@@ -380,7 +380,9 @@ std::optional<Error> check_options(const CsvOptions& options, const std::string&
 // The delimiter and decimal mark from the first content lines of `head` (the
 // input from its first content line on, as far as it has been read; `complete`
 // when that is all of it). The options are valid (check_options).
-Dialect detect_dialect(std::string_view head, bool complete, const CsvOptions& options) {
+// The content lines (at most kDetectLines) the dialect is detected on: `head` as in
+// detect_dialect, without comment, blank and binary lines.
+std::vector<std::string_view> detection_lines(std::string_view head, bool complete) {
   std::vector<std::string_view> lines;
   if (head.starts_with(kBom)) head.remove_prefix(kBom.size());
   std::size_t pos = 0;
@@ -395,6 +397,11 @@ Dialect detect_dialect(std::string_view head, bool complete, const CsvOptions& o
     if (line.empty() || line.front() == '#' || !is_text(line)) continue;
     lines.push_back(line);
   }
+  return lines;
+}
+
+Dialect detect_dialect(std::string_view head, bool complete, const CsvOptions& options) {
+  const std::vector<std::string_view> lines = detection_lines(head, complete);
 
   Dialect d;
   if (options.delimiter != '\0') {
@@ -981,6 +988,7 @@ Expected<Table> read_csv(const std::filesystem::path& path, const CsvOptions& op
     auto buffer = std::make_unique_for_overwrite<char[]>(capacity);
     std::size_t carry = 0;  // bytes of an unfinished line at the front of the buffer
     std::optional<Parser> parser;
+    bool fed = false;  // the parser has had its first feed (and detected the dialect)
     while (true) {
       if (carry == capacity) {  // a line longer than the buffer: double it
         if (capacity >= kMaxLineBytes) {
@@ -1013,10 +1021,17 @@ Expected<Table> read_csv(const std::filesystem::path& path, const CsvOptions& op
       }
       std::size_t last = filled;  // just after the last line feed; the carry has none
       while (last > carry && buffer[last - 1] != '\n') --last;
-      if (last == carry) {  // no complete line yet
+      // The dialect is detected on the first feed: hold it back until it holds the lines
+      // parse_csv would detect on (kDetectLines content lines, or the whole file with its
+      // unterminated last line), so that both read the same bytes the same way.
+      const bool detection_short =
+          !fed && capacity < kMaxLineBytes &&
+          detection_lines(std::string_view(buffer.get(), last), false).size() < kDetectLines;
+      if (last == carry || detection_short) {  // no complete line (or detection window) yet
         carry = filled;
         continue;
       }
+      fed = true;
       if (auto e = parser->feed(buffer.get(), buffer.get() + last, false)) {
         return std::unexpected(*e);
       }

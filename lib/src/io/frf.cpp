@@ -451,6 +451,11 @@ Expected<FrfRecord> to_frf_record(const Table& table, std::string_view column_sp
   const auto& fcol = table.columns[0];
   for (std::size_t r = 0; r < rows; ++r) {
     const double f = fcol[r] * to_hz;
+    if (!std::isfinite(f))  // e.g. 2e305 kHz: the cell is finite, the frequency in Hz is not
+      return std::unexpected(located(table,
+                                     "frequency " + number_text(fcol[r]) + " (" + table.names[0] +
+                                         ") is out of range: not a finite number of Hz",
+                                     r, 0));
     if (f < 0.0)
       return std::unexpected(located(table, "negative frequency " + number_text(fcol[r]), r, 0));
     if (r > 0 && !(f > rec.frequency_hz[r - 1]))

@@ -1349,10 +1349,20 @@ Expected<TimeRecord> to_time_record(const UffFunction& function, std::string sou
   const double scale = units == "ms" ? 1e-3 : units == "us" ? 1e-6 : 1.0;
   auto t = checked_axis(f, source, scale);
   if (!t) return std::unexpected(std::move(t.error()));
+  // A sample interval whose reciprocal overflows (1e-310 s: a subnormal) holds no sample rate.
+  const double dt = f.abscissa_increment * scale;
+  if (!std::isnormal(dt) || !std::isfinite(1.0 / dt)) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.6g (%.6g s)", f.abscissa_increment, dt);
+    return conversion_error(
+        f, source,
+        std::string("record 7 field 5: the abscissa increment ") + text +
+            " is too small for a sample rate (1 / increment is not a finite number)");
+  }
   TimeRecord r;
   r.source = std::move(source);
   r.time_s = std::move(*t);
-  r.sample_rate_hz = 1.0 / (f.abscissa_increment * scale);
+  r.sample_rate_hz = 1.0 / dt;
   r.time_from_sample_rate = true;
   r.max_time_jitter = 0.0;
   Channel c;

@@ -4,6 +4,7 @@
 #include "sdofid/output/plot.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -157,13 +158,21 @@ struct Range {
   [[nodiscard]] bool ok() const { return std::isfinite(lo) && std::isfinite(hi); }
 };
 
+// The decades a log axis can span: its ends 10^a must be normal doubles, so that log10 of them
+// (in log_ticks and Mapper) is finite. A subnormal magnitude (1e-319) padded by 5 % of 320
+// decades would underflow to 0 and log10(0) = -inf.
+const double kMinLog10 = std::log10(std::numeric_limits<double>::min());
+const double kMaxLog10 = std::log10(std::numeric_limits<double>::max());
+
 Range padded(Range r, bool log) {
   if (!r.ok()) return {0.0, 1.0};
   if (log) {
+    if (!(r.lo > 0.0)) return {0.1, 10.0};  // nothing positive to draw on a log axis
     double a = std::log10(r.lo), b = std::log10(r.hi);
     if (b - a < 1e-9) a -= 0.5, b += 0.5;
     const double p = 0.05 * (b - a);
-    return {std::pow(10.0, a - p), std::pow(10.0, b + p)};
+    return {std::pow(10.0, std::clamp(a - p, kMinLog10, kMaxLog10)),
+            std::pow(10.0, std::clamp(b + p, kMinLog10, kMaxLog10))};
   }
   if (r.hi - r.lo <= 1e-12 * std::max(std::abs(r.lo), std::abs(r.hi))) {
     const double d = r.lo == 0.0 ? 1.0 : 0.1 * std::abs(r.lo);
@@ -187,10 +196,15 @@ struct Mapper {
   }
 };
 
+// Ticks of a log axis over [lo, hi], 0 < lo < hi finite (padded keeps them so; the exponents
+// are clamped to the double range all the same, so that the casts to int stay defined).
 std::vector<double> log_ticks(double lo, double hi) {
   std::vector<double> t;
-  const int a = static_cast<int>(std::ceil(std::log10(lo) - 1e-9));
-  const int b = static_cast<int>(std::floor(std::log10(hi) + 1e-9));
+  const auto exponent = [](double v) {
+    return std::isnan(v) ? 0.0 : std::clamp(v, kMinLog10 - 1.0, kMaxLog10 + 1.0);
+  };
+  const int a = static_cast<int>(std::ceil(exponent(std::log10(lo) - 1e-9)));
+  const int b = static_cast<int>(std::floor(exponent(std::log10(hi) + 1e-9)));
   if (b - a >= 1) {
     const int step = std::max(1, (b - a + 1) / 7 + 1);
     for (int e = a; e <= b; e += step) t.push_back(std::pow(10.0, e));

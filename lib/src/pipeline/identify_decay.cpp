@@ -11,6 +11,7 @@
 
 #include "fit/fit_quality.hpp"
 #include "dsp/median.hpp"
+#include "pipeline/check_options.hpp"
 #include "sdofid/fit/decay_fit.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/estimators/log_decrement.hpp"
@@ -238,6 +239,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
   if (!(fs > 0.0) || !std::isfinite(fs)) {
     return make_error(ErrorCode::kMalformedInput, "the sample rate is not positive", rec.source);
   }
+  if (auto ok = detail::check_options(opt, rec); !ok) return std::unexpected(ok.error());
   const std::span<const double> t_all(rec.time_s.data(), n);
   // Constant when no sample differs from the first (found at once in a signal that varies,
   // where a scan for the extremes would read the whole record).

@@ -22,6 +22,7 @@
 
 #include "fit/fit_quality.hpp"
 #include "dsp/median.hpp"
+#include "pipeline/check_options.hpp"
 #include "sdofid/fit/frf_fit.hpp"
 #include "sdofid/estimators/half_power.hpp"
 #include "sdofid/pipeline/identify.hpp"
@@ -722,6 +723,7 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
 }  // namespace
 
 Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOptions& options) {
+  if (auto ok = detail::check_options(options, frf); !ok) return std::unexpected(ok.error());
   bool band_suspect = false;
   auto id = identify_frf_in(frf, options, AutoBand::kHighestLine, band_suspect);
   if (options.band || !band_suspect) return id;

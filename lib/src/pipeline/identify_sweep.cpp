@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "pipeline/check_options.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/dsp/spectrum.hpp"
 #include "sdofid/fit/sweep.hpp"
@@ -127,6 +128,7 @@ Expected<Identification> identify_sweep_impl(const TimeRecord& record, std::size
     return make_error(ErrorCode::kInvalidArgument,
                       "a sweep needs two different channels for input and output", src);
   }
+  if (auto ok = detail::check_options(options, record); !ok) return std::unexpected(ok.error());
   const auto& x = record.channels[input].values;
   const auto& y = record.channels[output].values;
   const std::string in_name = channel_label(record, input),

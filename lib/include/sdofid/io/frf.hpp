@@ -51,8 +51,8 @@ struct FrfColumnInfo {
 /// is the frequency (Hz, kHz or rad/s by its header, converted to Hz), and `column_spec`
 /// chooses the FRF: its stem (case-insensitive) or its 1-based position among the table's
 /// FRFs ("2" = the second FRF of the file, not the second file column); empty = the only FRF.
-/// Checks, each an Error naming file, line and column: frequencies >= 0 and strictly
-/// increasing, magnitudes >= 0, and a column spec that selects exactly one FRF (otherwise the
+/// Checks, each an Error naming file, line and column: frequencies finite in Hz after the unit
+/// conversion (2e305 kHz is refused), >= 0 and strictly increasing, magnitudes >= 0, and a column spec that selects exactly one FRF (otherwise the
 /// error lists the available ones). Coherence values are clamped to [0, 1] (analysers write
 /// values slightly above 1 at DC); a value below -0.01 or above 1.5 is an error.
 /// Magnitude-only FRFs have has_phase = false and the magnitude in the real part.

@@ -139,7 +139,8 @@ struct UffFunction {
 
 /// The time record of a time-response block: function type 1 (or 0 with abscissa spec type 17),
 /// real ordinate, even spacing with a positive increment (seconds; an abscissa units label "ms"
-/// or "us" is converted), every value finite. One channel named as in to_frf_record
+/// or "us" is converted) whose reciprocal, the sample rate, is finite (an increment of 1e-310 s
+/// is refused, naming record 7 field 5), every value finite. One channel named as in to_frf_record
 /// ("block 1 (resp 3:+2)" without a reference DOF); t = start + n dt, sample rate 1 / dt,
 /// time_from_sample_rate true, no jitter.
 [[nodiscard]] Expected<TimeRecord> to_time_record(const UffFunction& function, std::string source);
