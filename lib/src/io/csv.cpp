@@ -960,6 +960,18 @@ Expected<Table> parse_csv(std::string_view text, std::string_view source,
   }
 }
 
+// read_csv: whether to read on before feeding the parser the buffer's [0, last) (`carry`: the
+// bytes before the unfinished line at its front). Without a complete line; and before the first
+// feed (which detects the dialect) until it holds the lines parse_csv would detect on
+// (kDetectLines content lines, or the whole file with its unterminated last line), so that both
+// read the same bytes the same way.
+bool must_wait(const char* buffer, std::size_t carry, std::size_t last, bool fed,
+               std::size_t capacity) {
+  if (last == carry) return true;
+  return !fed && capacity < kMaxLineBytes &&
+         detection_lines(std::string_view(buffer, last), false).size() < kDetectLines;
+}
+
 Expected<Table> read_csv(const std::filesystem::path& path, const CsvOptions& options) {
   const std::string name = path.string();
   try {
@@ -1014,20 +1026,12 @@ Expected<Table> read_csv(const std::filesystem::path& path, const CsvOptions& op
       }
       const std::size_t filled = carry + got;
       if (!parser) {
-        if (auto e = check_binary_head(std::string_view(buffer.get(), filled), name)) {
-          return std::unexpected(*e);
-        }
+        if (auto e = check_binary_head({buffer.get(), filled}, name)) return std::unexpected(*e);
         parser.emplace(name, options, total);
       }
       std::size_t last = filled;  // just after the last line feed; the carry has none
       while (last > carry && buffer[last - 1] != '\n') --last;
-      // The dialect is detected on the first feed: hold it back until it holds the lines
-      // parse_csv would detect on (kDetectLines content lines, or the whole file with its
-      // unterminated last line), so that both read the same bytes the same way.
-      const bool detection_short =
-          !fed && capacity < kMaxLineBytes &&
-          detection_lines(std::string_view(buffer.get(), last), false).size() < kDetectLines;
-      if (last == carry || detection_short) {  // no complete line (or detection window) yet
+      if (must_wait(buffer.get(), carry, last, fed, capacity)) {  // no complete line yet
         carry = filled;
         continue;
       }

@@ -417,6 +417,31 @@ Expected<std::vector<FrfColumnInfo>> list_frf_columns(const Table& table) {
   return out;
 }
 
+// The frequency column in Hz (by its header's unit) into `out` (sized to the rows): every value
+// finite in Hz, >= 0 and strictly increasing, or the Error at the first that is not.
+std::optional<Error> frequency_axis(const Table& table, std::vector<double>& out) {
+  const double to_hz = *frequency_unit_to_hz(table.names[0]);
+  const auto& fcol = table.columns[0];
+  for (std::size_t r = 0; r < out.size(); ++r) {
+    const double f = fcol[r] * to_hz;
+    if (!std::isfinite(f)) {  // e.g. 2e305 kHz: the cell is finite, the frequency in Hz is not
+      return located(table,
+                     "frequency " + number_text(fcol[r]) + " (" + table.names[0] +
+                         ") is out of range: not a finite number of Hz",
+                     r, 0);
+    }
+    if (f < 0.0) return located(table, "negative frequency " + number_text(fcol[r]), r, 0);
+    if (r > 0 && !(f > out[r - 1])) {
+      return located(table,
+                     "the frequency does not increase: " + number_text(fcol[r]) + " after " +
+                         number_text(fcol[r - 1]),
+                     r, 0);
+    }
+    out[r] = f;
+  }
+  return std::nullopt;
+}
+
 Expected<FrfRecord> to_frf_record(const Table& table, std::string_view column_spec) {
   auto grouping = group_columns(table);
   if (!grouping) return std::unexpected(grouping.error());
@@ -447,24 +472,7 @@ Expected<FrfRecord> to_frf_record(const Table& table, std::string_view column_sp
   rec.frequency_hz.resize(rows);
   rec.response.resize(rows);
 
-  const double to_hz = *frequency_unit_to_hz(table.names[0]);
-  const auto& fcol = table.columns[0];
-  for (std::size_t r = 0; r < rows; ++r) {
-    const double f = fcol[r] * to_hz;
-    if (!std::isfinite(f))  // e.g. 2e305 kHz: the cell is finite, the frequency in Hz is not
-      return std::unexpected(located(table,
-                                     "frequency " + number_text(fcol[r]) + " (" + table.names[0] +
-                                         ") is out of range: not a finite number of Hz",
-                                     r, 0));
-    if (f < 0.0)
-      return std::unexpected(located(table, "negative frequency " + number_text(fcol[r]), r, 0));
-    if (r > 0 && !(f > rec.frequency_hz[r - 1]))
-      return std::unexpected(located(table,
-                                     "the frequency does not increase: " + number_text(fcol[r]) +
-                                         " after " + number_text(fcol[r - 1]),
-                                     r, 0));
-    rec.frequency_hz[r] = f;
-  }
+  if (auto e = frequency_axis(table, rec.frequency_hz)) return std::unexpected(std::move(*e));
 
   if (g.re) {
     const auto& re = table.columns[*g.re];

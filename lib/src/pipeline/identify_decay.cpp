@@ -235,10 +235,7 @@ Expected<Identification> identify_free_decay(const TimeRecord& rec, std::size_t 
                           std::to_string(kMinSamples),
                       rec.source);
   }
-  const double fs = rec.sample_rate_hz;
-  if (!(fs > 0.0) || !std::isfinite(fs)) {
-    return make_error(ErrorCode::kMalformedInput, "the sample rate is not positive", rec.source);
-  }
+  const double fs = rec.sample_rate_hz;  // in range: check_options (also the options)
   if (auto ok = detail::check_options(opt, rec); !ok) return std::unexpected(ok.error());
   const std::span<const double> t_all(rec.time_s.data(), n);
   // Constant when no sample differs from the first (found at once in a signal that varies,

@@ -128,7 +128,6 @@ Expected<Identification> identify_sweep_impl(const TimeRecord& record, std::size
     return make_error(ErrorCode::kInvalidArgument,
                       "a sweep needs two different channels for input and output", src);
   }
-  if (auto ok = detail::check_options(options, record); !ok) return std::unexpected(ok.error());
   const auto& x = record.channels[input].values;
   const auto& y = record.channels[output].values;
   const std::string in_name = channel_label(record, input),
@@ -408,6 +407,7 @@ Expected<Identification> identify_sweep(const TimeRecord& record, std::size_t in
                                         std::size_t output, bool frequency_domain,
                                         const IdentifyOptions& options) {
   try {
+    if (auto ok = detail::check_options(options, record); !ok) return std::unexpected(ok.error());
     return identify_sweep_impl(record, input, output, frequency_domain, options);
   } catch (const std::exception& e) {
     return make_error(ErrorCode::kInternal, std::string("identify_sweep failed: ") + e.what(),
