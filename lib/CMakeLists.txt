@@ -7,15 +7,20 @@ set(SDOFID_SOURCES
   src/dsp/fft.cpp
   src/dsp/median.cpp
   src/dsp/peaks.cpp
+  src/dsp/pulse.cpp
   src/dsp/spectrum.cpp
+  src/estimators/backbone.cpp
   src/estimators/half_power.cpp
   src/estimators/log_decrement.cpp
+  src/estimators/noise_model.cpp
   src/fit/ceres_support.cpp
   src/fit/decay_fit.cpp
   src/fit/frf_fit.cpp
+  src/fit/joint_decay_fit.cpp
   src/fit/sweep.cpp
   src/io/csv.cpp
   src/io/frf.cpp
+  src/io/frf_quantity.cpp
   src/io/uff.cpp
   src/model/crlb.cpp
   src/model/oscillator.cpp
@@ -25,10 +30,18 @@ set(SDOFID_SOURCES
   src/pipeline/api.cpp
   src/pipeline/batch.cpp
   src/pipeline/check_options.cpp
+  src/pipeline/classify.cpp
+  src/pipeline/damping_model.cpp
+  src/pipeline/hits.cpp
   src/pipeline/identify_decay.cpp
   src/pipeline/identify_file.cpp
   src/pipeline/identify_frf.cpp
-  src/pipeline/identify_sweep.cpp)
+  src/pipeline/identify_impact.cpp
+  src/pipeline/identify_multi.cpp
+  src/pipeline/identify_sweep.cpp
+  src/pipeline/model_choice.cpp
+  src/pipeline/modes.cpp
+  src/pipeline/qualify.cpp)
 list(TRANSFORM SDOFID_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(SDOFID_PRIVATE_HEADERS
   src/dsp/fft.hpp
@@ -38,8 +51,12 @@ set(SDOFID_PRIVATE_HEADERS
   src/io/file_kind.hpp
   src/output/format.hpp
   src/pipeline/check_options.hpp
+  src/pipeline/damping_model.hpp
   src/pipeline/decay_stages.hpp
-  src/pipeline/frf_stages.hpp)
+  src/pipeline/frf_route.hpp
+  src/pipeline/frf_stages.hpp
+  src/pipeline/modes.hpp
+  src/pipeline/qualify_decay.hpp)
 list(TRANSFORM SDOFID_PRIVATE_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 # The public C++ headers (installed under include/sdofid/<stage>/); sdofid/sdofid.hpp forwards
 # every one of them.
@@ -48,14 +65,19 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/core/error.hpp
   sdofid/core/record.hpp
   sdofid/dsp/peaks.hpp
+  sdofid/dsp/pulse.hpp
   sdofid/dsp/spectrum.hpp
+  sdofid/estimators/backbone.hpp
   sdofid/estimators/half_power.hpp
   sdofid/estimators/log_decrement.hpp
+  sdofid/estimators/noise_model.hpp
   sdofid/fit/decay_fit.hpp
   sdofid/fit/frf_fit.hpp
+  sdofid/fit/joint_decay_fit.hpp
   sdofid/fit/sweep.hpp
   sdofid/io/csv.hpp
   sdofid/io/frf.hpp
+  sdofid/io/frf_quantity.hpp
   sdofid/io/uff.hpp
   sdofid/model/crlb.hpp
   sdofid/model/oscillator.hpp
@@ -64,7 +86,11 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/output/report.hpp
   sdofid/pipeline/api.hpp
   sdofid/pipeline/batch.hpp
-  sdofid/pipeline/identify.hpp)
+  sdofid/pipeline/classify.hpp
+  sdofid/pipeline/hits.hpp
+  sdofid/pipeline/identify.hpp
+  sdofid/pipeline/identify_multi.hpp
+  sdofid/pipeline/qualify.hpp)
 set(SDOFID_HEADERS ${SDOFID_PUBLIC_HEADERS})
 list(TRANSFORM SDOFID_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/include/)
 set(SDOFID_C_HEADER ${CMAKE_CURRENT_SOURCE_DIR}/include/sdofid.h)

@@ -33,7 +33,8 @@ _OPTIONS = """
             the damping c and critical damping c_c in N s/m.
         model: the FRF shape for FRF tables and sweeps, one of sdofid.FRF_MODELS
             (receptance: displacement / force in m/N; mobility: (m/s)/N; accelerance:
-            (m/s^2)/N; ...).
+            (m/s^2)/N; ...); None: the shape the file's names or header state, else the
+            one of least BIC (Identification.model_source says which).
         remove_drift: free decays: model a linear drift besides the offset (None: decided
             from the record).
         max_iterations: iteration limit of every nonlinear fit (>= 1).
@@ -63,7 +64,7 @@ def _with_options(f):
 def identify_decay(samples: RealArray, *, sample_rate_hz: float | None = None,
                    time_s: RealArray | None = None, name: str = "response", source: str = "",
                    band: Band | None = None, mass_kg: float | None = None,
-                   model: str = "receptance", remove_drift: bool | None = None,
+                   model: str | None = None, remove_drift: bool | None = None,
                    max_iterations: int = 100, keep_curves: bool = False) -> Identification:
     """Identifies a free decay (THEORY.md sections 2-3): the response `samples` (any unit),
     sampled uniformly at `sample_rate_hz` (Hz) or at the time stamps `time_s` (seconds,
@@ -79,7 +80,7 @@ def identify_decay(samples: RealArray, *, sample_rate_hz: float | None = None,
 def identify_frf(frequency_hz: RealArray, response: ComplexArray,
                  coherence: RealArray | None = None, *, magnitude_only: bool = False,
                  name: str = "H", source: str = "", band: Band | None = None,
-                 mass_kg: float | None = None, model: str = "receptance",
+                 mass_kg: float | None = None, model: str | None = None,
                  remove_drift: bool | None = None, max_iterations: int = 100,
                  keep_curves: bool = False) -> Identification:
     """Identifies an FRF table (THEORY.md sections 4-5): `frequency_hz` (Hz, >= 0, strictly
@@ -96,7 +97,7 @@ def identify_frf(frequency_hz: RealArray, response: ComplexArray,
 def identify_sweep(input: RealArray, output: RealArray, *, sample_rate_hz: float | None = None,
                    time_s: RealArray | None = None, frequency_domain: bool = False,
                    source: str = "", band: Band | None = None, mass_kg: float | None = None,
-                   model: str = "receptance", remove_drift: bool | None = None,
+                   model: str | None = None, remove_drift: bool | None = None,
                    max_iterations: int = 100, keep_curves: bool = False) -> Identification:
     """Identifies a swept-sine record (THEORY.md sections 4, 6): the excitation `input` (e.g.
     force in N) and the response `output` (in the units `model` names), sampled at
@@ -114,7 +115,7 @@ def identify_sweep(input: RealArray, output: RealArray, *, sample_rate_hz: float
 def identify_file(path: Path, *, column: str | int | None = None, input: str | int | None = None,
                   output: str | int | None = None, sample_rate_hz: float | None = None,
                   frf: bool = False, block: int | None = None, band: Band | None = None,
-                  mass_kg: float | None = None, model: str = "receptance",
+                  mass_kg: float | None = None, model: str | None = None,
                   remove_drift: bool | None = None, max_iterations: int = 100,
                   keep_curves: bool = False) -> Identification:
     """Identifies a record file as ``sdof-id FILE`` does (a CSV time record, a CSV FRF table,

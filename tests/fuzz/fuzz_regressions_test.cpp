@@ -88,8 +88,8 @@ TEST_F(Harnesses, TheSharedFindingsThroughEveryHarnessThatReadsThem) {
     if (name.starts_with("frf_")) run(harness("frf"), name, bytes);
     if (name.starts_with("uff_")) run(harness("uff"), name, bytes);
     const std::uint8_t uff = name.starts_with("uff_") ? 1 : 0;
-    // Every FRF shape (the segfault needed base-relative, accelerance, eccentric-mass, ...).
-    for (std::uint8_t model = 0; model < 9; ++model) {
+    // The file's shape (0) and every FRF shape (the segfault needed base-relative, ...).
+    for (std::uint8_t model = 0; model < 10; ++model) {
       run(harness("file"), name, fuzz::encode_file_input(uff, model, bytes));
     }
     run(harness("plot"), name, fuzz::encode_file_input(uff, 0, bytes));

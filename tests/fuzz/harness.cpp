@@ -32,6 +32,18 @@ std::string_view as_text(Bytes data) {
 // FRF models by their enum value (oscillator.hpp), for the option bytes.
 constexpr int kFrfModels = 9;
 
+// The model option byte: 0 leaves the model unset (the file's shape, else the criterion: the
+// default of the CLI and the library), 1 + k is FrfModel k.
+std::optional<FrfModel> model_from_byte(std::uint8_t b) {
+  const int k = b % (kFrfModels + 1);
+  if (k == 0) return std::nullopt;
+  return static_cast<FrfModel>(k - 1);
+}
+
+std::uint8_t model_to_byte(const std::optional<FrfModel>& model) {
+  return model ? static_cast<std::uint8_t>(static_cast<int>(*model) + 1) : 0;
+}
+
 // At most this many FRFs of one table are converted per input (each is a copy of the table's
 // columns: the cost of an input stays linear in its size).
 constexpr std::size_t kMaxFrfsPerInput = 8;
@@ -340,7 +352,7 @@ ApiInput decode_api_input(Bytes data) {
   ApiInput in;
   in.entry = static_cast<ApiEntry>(r.u8() % static_cast<std::uint8_t>(ApiEntry::kCount));
   const std::uint8_t flags = r.u8();
-  in.options.model = static_cast<FrfModel>(r.u8() % kFrfModels);
+  in.options.model = model_from_byte(r.u8());
   in.options.max_iterations = 1 + r.u8() % 64;
   in.coherence = (flags & 16) != 0;
   in.frequency_domain = (flags & 32) != 0;
@@ -378,7 +390,7 @@ std::string encode_api_input(const ApiInput& in) {
   if (in.frequency_domain) flags |= 32;
   out.push_back(static_cast<char>(in.entry));
   out.push_back(static_cast<char>(flags));
-  out.push_back(static_cast<char>(static_cast<int>(in.options.model)));
+  out.push_back(static_cast<char>(model_to_byte(in.options.model)));
   out.push_back(static_cast<char>(std::clamp(in.options.max_iterations - 1, 0, 63)));
   put_f64(out, in.sample_rate_hz);
   if (in.options.band) {
@@ -397,7 +409,7 @@ FileInput decode_file_input(Bytes data) {
   in.uff_extension = (flags & 1) != 0;
   in.options.frf = (flags & 2) != 0;
   if (flags & 4) in.options.sample_rate_hz = 1000.0;
-  in.options.identify.model = static_cast<FrfModel>(byte_at(data, 1) % kFrfModels);
+  in.options.identify.model = model_from_byte(byte_at(data, 1));
   if (flags & 8) {
     const double low = byte_at(data, 2);
     in.options.identify.band = Band{low, low + 1.0 + byte_at(data, 3)};

@@ -57,7 +57,8 @@ enum class ApiEntry : std::uint8_t {
 
 /// An api input: byte 0 the entry (mod kCount), byte 1 flags (1 band, 2 mass, 4 drift given,
 /// 8 drift on, 16 coherence, 32 frequency-domain sweep, 64 samples as int16), byte 2 the
-/// FRF model (mod 9), byte 3 the iteration limit (1 + byte mod 64); then little-endian doubles:
+/// FRF model (mod 10: 0 unset, 1 + k FrfModel k), byte 3 the iteration limit (1 + byte mod
+/// 64); then little-endian doubles:
 /// fs, band low, band high (with flag 1), mass (with flag 2); then the samples (doubles, or
 /// int16 scaled by fs / 32768 with flag 64), split evenly among the arrays of the entry.
 struct ApiInput {
@@ -75,8 +76,8 @@ struct ApiInput {
 [[nodiscard]] std::size_t api_array_count(ApiEntry entry, bool coherence);
 
 /// A file input: byte 0 flags (1: name the file .uff, 2: --frf, 4: --fs 1000, 8: --band from
-/// byte 2 and 3 as percent of fs/2, 16: --column 2), byte 1 the FRF model (mod 9); bytes 2-3
-/// the band; the rest is the file.
+/// byte 2 and 3 as percent of fs/2, 16: --column 2), byte 1 the FRF model (mod 10: 0 unset,
+/// 1 + k FrfModel k); bytes 2-3 the band; the rest is the file.
 struct FileInput {
   bool uff_extension = false;
   FileOptions options;

@@ -181,8 +181,32 @@ void check_uff_function(const UffFunction& f) {
   }
 }
 
+namespace {
+
+// The per-mode parts of a result: modes (the FRF and sweep routes list none yet), channels,
+// hits, backbone rows.
+void check_result_modes(const Identification& id) {
+  for (std::size_t i = 0; i < id.modes.size(); ++i) {
+    check_mode(id.modes[i], "mode " + std::to_string(i + 1));
+  }
+  for (const ChannelResult& c : id.channels) check_mode(c.estimate, "channel " + c.channel);
+  for (std::size_t i = 0; i < id.hits.size(); ++i) {
+    const HitResult& h = id.hits[i];
+    const std::string where = "hit " + std::to_string(i + 1);
+    check_mode(h.estimate, where);
+    require(!(h.start_s > h.end_s), where + ": the decay ends before it starts");
+  }
+  for (const BackbonePoint& b : id.backbone) {
+    require(!std::isinf(b.amplitude), "backbone: an infinite amplitude");
+    check_mode(b.estimate, "backbone row");
+  }
+}
+
+}  // namespace
+
 void check_identification(const Identification& id) {
-  require(id.kind == "free_decay" || id.kind == "frf" || id.kind == "sweep",
+  require(id.kind == "free_decay" || id.kind == "frf" || id.kind == "sweep" ||
+              id.kind == "impact",
           "identification: kind '" + id.kind + "'");
   const Estimate& r = id.recommended;
   require(std::isfinite(r.natural_frequency_hz) && r.natural_frequency_hz > 0.0,
@@ -199,16 +223,15 @@ void check_identification(const Identification& id) {
   check_fit_quality(id.fit);
   require(id.status == Status::kOk || !id.warnings.empty(),
           "identification: suspect without a warning");
+  require((id.status == Status::kSuspect) == !id.suspicions.empty(),
+          "identification: the status and its reasons (suspicions) disagree");
   require(id.samples_used <= id.samples, "identification: more samples used than the record has");
   if (id.kind != "frf") {
     require(std::isfinite(id.sample_rate_hz) && id.sample_rate_hz > 0.0,
             "identification: sample rate " + num(id.sample_rate_hz));
     require(!(id.window_start_s > id.window_end_s), "identification: the window is reversed");
   }
-  for (std::size_t i = 0; i < id.modes.size(); ++i) {
-    check_mode(id.modes[i], "mode " + std::to_string(i + 1));
-  }
-  for (const ChannelResult& c : id.channels) check_mode(c.estimate, "channel " + c.channel);
+  check_result_modes(id);
   if (id.band) {
     require(std::isfinite(id.band->low_hz) && std::isfinite(id.band->high_hz) &&
                 id.band->low_hz >= 0.0 && id.band->high_hz > id.band->low_hz,

@@ -166,7 +166,7 @@ void frf_seeds(Writer& w, const fs::path& samples) {
   for (const std::string& name : {std::string("reim.csv"), std::string("mag_phase_deg.csv")}) {
     const std::string& text = name == "reim.csv" ? reim : magph;
     w.put("file", "frf_" + name + ".bin", sdofid::fuzz::encode_file_input(0, 0, text));
-    w.put("plot", "frf_" + name + ".bin", sdofid::fuzz::encode_file_input(0, 2, text));
+    w.put("plot", "frf_" + name + ".bin", sdofid::fuzz::encode_file_input(0, 3, text));
   }
 }
 
