@@ -124,8 +124,8 @@ TimeRecord make_record(const std::vector<double>& u, const std::vector<double>& 
   r.source = "synthetic";
   r.sample_rate_hz = fs;
   for (std::size_t i = 0; i < u.size(); ++i) r.time_s.push_back(static_cast<double>(i) / fs);
-  r.channels.push_back({"input", 2, u});
-  r.channels.push_back({"output", 3, y});
+  r.channels.push_back({"input", 2, u, ""});
+  r.channels.push_back({"output", 3, y, ""});
   return r;
 }
 

@@ -147,7 +147,9 @@ TEST(FuzzFindings, MixedDecimalSeparatorsReadTheSameFromMemoryAndFromAFile) {
 }
 
 // The README's wide table: 34 lines of 20 000 ';' fields, the first "3,5" on line 28, with a
-// final newline: the first 1 MiB block held fewer than 32 lines, read_csv detected on them.
+// final newline: the first 1 MiB block held fewer than 32 lines, read_csv detected on them and
+// parse_csv on 32. Both now analyse the same first MiB (csv_head.cpp), which ends before line
+// 28: both refuse the same cell the same way.
 TEST(FuzzFindings, AWideTableIsDetectedOnTheSameLinesFromAFile) {
   std::string text;
   for (int line = 1; line <= 34; ++line) {
@@ -162,11 +164,15 @@ TEST(FuzzFindings, AWideTableIsDetectedOnTheSameLinesFromAFile) {
   const auto from_file = read_csv(path);
   const auto from_memory = parse_csv(text, path);
   fs::remove(path);
-  ASSERT_TRUE(from_memory) << from_memory.error().to_string();
-  ASSERT_TRUE(from_file) << from_file.error().to_string();
-  EXPECT_TRUE(from_file->decimal_comma);
-  EXPECT_EQ(from_file->columns[0][27], 3.5);
-  EXPECT_EQ(from_file->columns, from_memory->columns);
+  ASSERT_EQ(from_file.has_value(), from_memory.has_value());
+  if (from_file) {
+    EXPECT_EQ(from_file->columns, from_memory->columns);
+    EXPECT_EQ(from_file->decimal_comma, from_memory->decimal_comma);
+  } else {
+    EXPECT_EQ(from_file.error().to_string(), from_memory.error().to_string());
+    EXPECT_EQ(from_file.error().line, 28u);
+    EXPECT_EQ(from_file.error().column, 1u);
+  }
 }
 
 // frf_khz_overflow_inf.csv: 2e305 kHz became +inf Hz, passed "increasing", and was refused later

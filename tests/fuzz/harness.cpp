@@ -59,9 +59,22 @@ void write_file(const std::string& path, std::string_view content) {
   out.write(content.data(), static_cast<std::streamsize>(content.size()));
 }
 
+// Columns equal cell by cell, a gap (NaN) equal to a gap.
+bool same_columns(const Table& a, const Table& b) {
+  if (a.columns.size() != b.columns.size()) return false;
+  for (std::size_t c = 0; c < a.columns.size(); ++c) {
+    if (!std::ranges::equal(a.columns[c], b.columns[c], [](double x, double y) {
+          return x == y || (std::isnan(x) && std::isnan(y));
+        })) {
+      return false;
+    }
+  }
+  return true;
+}
+
 bool same_table(const Table& a, const Table& b) {
   return a.names == b.names && a.has_header == b.has_header && a.delimiter == b.delimiter &&
-         a.decimal_comma == b.decimal_comma && a.columns == b.columns &&
+         a.decimal_comma == b.decimal_comma && same_columns(a, b) && a.gap_cells == b.gap_cells &&
          a.first_row_line == b.first_row_line && a.line_jumps == b.line_jumps;
 }
 

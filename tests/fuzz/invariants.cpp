@@ -75,17 +75,22 @@ void require(bool ok, const std::string& what) {
 void check_table(const Table& t) {
   require(t.names.size() == t.columns.size(), "table: names and columns differ in number");
   const std::size_t rows = t.rows();
+  std::size_t gaps = 0;  // NaN cells: the gaps the table counts (csv.hpp); never an infinity
   for (std::size_t c = 0; c < t.columns.size(); ++c) {
     require(t.columns[c].size() == rows, "table: column " + std::to_string(c + 1) +
                                              " has " + std::to_string(t.columns[c].size()) +
                                              " cells, column 1 " + std::to_string(rows));
     for (double v : t.columns[c]) {
-      if (!std::isfinite(v)) {
-        require(false, "table: a non-finite cell in column " + std::to_string(c + 1));
+      gaps += std::isnan(v) ? 1 : 0;
+      if (std::isinf(v)) {
+        require(false, "table: an infinite cell in column " + std::to_string(c + 1));
         break;
       }
     }
   }
+  require(gaps == t.gap_cells, "table: " + std::to_string(gaps) + " NaN cells, gap_cells " +
+                                   std::to_string(t.gap_cells));
+  require((t.gap_cells == 0) == (t.first_gap_line == 0), "table: first_gap_line and gap_cells");
   require(t.delimiter == ',' || t.delimiter == ';' || t.delimiter == '\t' || t.delimiter == ' ',
           "table: delimiter " + std::to_string(static_cast<int>(t.delimiter)));
   require(!(t.decimal_comma && t.delimiter == ','), "table: decimal comma with ','");
@@ -123,9 +128,9 @@ void check_time_record(const TimeRecord& rec) {
     require(c.values.size() == n, "time record: channel '" + c.name + "' has " +
                                       std::to_string(c.values.size()) + " samples for " +
                                       std::to_string(n) + " time stamps");
-    for (double v : c.values) {
-      if (!std::isfinite(v)) {
-        require(false, "time record: a non-finite sample in '" + c.name + "'");
+    for (double v : c.values) {  // NaN marks a gap (record.hpp), repaired by bridge_gaps
+      if (std::isinf(v)) {
+        require(false, "time record: an infinite sample in '" + c.name + "'");
         break;
       }
     }

@@ -54,7 +54,7 @@ inline TimeRecord simulate_impact(const ImpactTest& s) {
   r.sample_rate_hz = s.fs;
   std::mt19937_64 rng(s.seed);
   std::normal_distribution<double> g(0.0, 1.0);
-  Channel fc{s.force_name, 2, {}}, rc{s.response_name, 3, {}};
+  Channel fc{s.force_name, 2, {}, ""}, rc{s.response_name, 3, {}, ""};
   const double wn = 2.0 * std::numbers::pi * s.fn, sg = s.zeta * wn;
   const double wd = wn * std::sqrt(1.0 - s.zeta * s.zeta);
   double x1 = 0.0, v1 = 0.0, f1 = 0.0;  // the state at the end of the pulse

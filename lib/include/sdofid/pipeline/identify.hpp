@@ -87,6 +87,7 @@ enum class Suspicion {
   kNoResonanceInBand,    ///< an FRF band without a resolved resonance peak
   kHitsDisagree,         ///< the decays of a multi-hit record disagree (chi^2 test)
   kModelAmbiguous,       ///< FRF shapes fit alike by BIC but their poles differ
+  kMissingSamples,       ///< samples were missing: only the longest gap-free part was analysed
 };
 
 /// What a channel of a record is taken to be.
