@@ -38,6 +38,7 @@ set(SDOFID_SOURCES
   src/output/report.cpp
   src/pipeline/api.cpp
   src/pipeline/batch.cpp
+  src/pipeline/check_options.cpp
   src/pipeline/classify.cpp
   src/pipeline/damping_model.cpp
   src/pipeline/hits.cpp
@@ -61,6 +62,7 @@ set(SDOFID_PRIVATE_HEADERS
   src/io/csv_text.hpp
   src/io/file_kind.hpp
   src/output/format.hpp
+  src/pipeline/check_options.hpp
   src/pipeline/damping_model.hpp
   src/pipeline/decay_stages.hpp
   src/pipeline/frf_route.hpp

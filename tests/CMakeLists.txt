@@ -48,3 +48,10 @@ elseif(SYSTEM_PYTHON3)
   add_test(NAME complexity_limits COMMAND ${CMAKE_COMMAND} -E echo "pmccabe not found: install it (README set-up command)")
   set_tests_properties(complexity_limits PROPERTIES WILL_FAIL ON)
 endif()
+
+# The fuzz harnesses over the committed corpus and every reproducer (tests/fuzz/README.md).
+if(TARGET fuzz_regressions_test)
+  target_link_libraries(fuzz_regressions_test PRIVATE sdofid_fuzz_harness)
+  target_compile_definitions(fuzz_regressions_test PRIVATE
+                             SDOFID_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+endif()

@@ -26,6 +26,7 @@
 #include "fit/fit_quality.hpp"
 #include "pipeline/damping_model.hpp"
 #include "pipeline/decay_stages.hpp"
+#include "pipeline/check_options.hpp"
 #include "pipeline/modes.hpp"
 #include "pipeline/qualify_decay.hpp"
 #include "sdofid/dsp/peaks.hpp"
@@ -310,10 +311,8 @@ Expected<DecaySignal> decay_signal(const TimeRecord& rec, std::size_t channel,
                           std::to_string(kMinDecaySamples),
                       rec.source);
   }
-  const double fs = rec.sample_rate_hz;
-  if (!(fs > 0.0) || !std::isfinite(fs)) {
-    return make_error(ErrorCode::kMalformedInput, "the sample rate is not positive", rec.source);
-  }
+  const double fs = rec.sample_rate_hz;  // in range: check_options (also the options)
+  if (auto ok = detail::check_options(opt, rec); !ok) return std::unexpected(ok.error());
   // Constant when no sample differs from the first (found at once in a signal that varies,
   // where a scan for the extremes would read the whole record).
   const auto first_other =

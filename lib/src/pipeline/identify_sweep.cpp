@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "output/format.hpp"
+#include "pipeline/check_options.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/pipeline/qualify.hpp"
 #include "sdofid/dsp/spectrum.hpp"
@@ -506,6 +507,7 @@ Expected<Identification> identify_sweep(const TimeRecord& record, std::size_t in
                                         std::size_t output, bool frequency_domain,
                                         const IdentifyOptions& options) {
   try {
+    if (auto ok = detail::check_options(options, record); !ok) return std::unexpected(ok.error());
     // The shape: as given, else receptance (a force input).
     IdentifyOptions resolved = options;
     resolved.model = options.model.value_or(FrfModel::kReceptance);

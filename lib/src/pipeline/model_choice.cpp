@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "output/format.hpp"
+#include "pipeline/check_options.hpp"
 #include "pipeline/frf_route.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/pipeline/qualify.hpp"
@@ -174,6 +175,7 @@ Expected<Identification> identify_frf_resolved(const FrfRecord& frf,
 }  // namespace
 
 Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOptions& options) {
+  if (auto ok = detail::check_options(options, frf); !ok) return std::unexpected(ok.error());
   auto id = identify_frf_resolved(frf, options);
   if (id) qualify(*id);  // the status rules (pipeline/qualify.cpp)
   return id;
