@@ -310,5 +310,130 @@ TEST(FrfFit, WeightedFitAgainstTheWeightedBound) {
   EXPECT_LT(se_weighted, se_plain);  // the weights help
 }
 
+// Multiplicative noise H (1 + eps), E|eps|^2 = p^2 (issue 22 item 2): the unweighted fit's
+// Breusch-Pagan test fires, and the reweighted refit's errors scatter as its std says: over 100
+// seeded records the z-scores (estimate - truth) / std have std within 0.8-1.25 and +- 2 std
+// covers the truth in at least 90 % (95.4 % expected; 90 % is 2.5 binomial std below it at
+// n = 100), for f_n and zeta, over shapes, damping and p. The refit is also no less accurate
+// than the unweighted fit (RMSE at most 1.05 x: the likelihood's estimate is the efficient one).
+struct ZScores {
+  std::vector<double> fn, zeta;
+  double se_fn = 0, se_z = 0, se_fn_plain = 0, se_z_plain = 0;
+  int fired = 0;
+};
+
+double std_of(const std::vector<double>& v) {
+  double m = 0, s = 0;
+  for (double x : v) m += x;
+  m /= static_cast<double>(v.size());
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+double within_two(const std::vector<double>& v) {
+  double k = 0;
+  for (double x : v) k += std::abs(x) <= 2.0 ? 1 : 0;
+  return k / static_cast<double>(v.size());
+}
+
+ZScores multiplicative_z(FrfModel model, double fn, double zeta, double p, std::uint64_t seed) {
+  constexpr int kRecords = 100;
+  ZScores z;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, p / std::sqrt(2.0));
+  // 200 lines over 0.1-2 f_n (bench/coverage.cpp's table).
+  Frf clean;
+  for (int j = 0; j < 200; ++j) {
+    const double f = fn * (0.1 + 1.9 * j / 199.0);
+    clean.f.push_back(f);
+    clean.h.push_back(std::polar(2.0, 0.3) * frf_shape(model, f / fn, zeta));
+  }
+  for (int k = 0; k < kRecords; ++k) {
+    Frf d = clean;
+    for (Complex& h : d.h) h *= Complex(1.0 + n(rng), n(rng));
+    const FrfFitOptions o = start(model, fn * (1.0 + 0.3 * zeta), zeta * 1.2);
+    auto plain = fit_frf(d.f, d.h, {}, o);
+    EXPECT_TRUE(plain.has_value());
+    if (!plain) continue;
+    z.se_fn_plain += std::pow(plain->natural_frequency_hz - fn, 2);
+    z.se_z_plain += std::pow(plain->damping_ratio - zeta, 2);
+    const FrfFitResult* used = &*plain;
+    Expected<FrfFitResult> refit = std::unexpected(Error{});
+    if (plain->heteroscedastic) {
+      refit = refit_for_growing_noise(d.f, d.h, *plain, o);
+      EXPECT_TRUE(refit.has_value()) << refit.error().message;
+      if (refit) {
+        used = &*refit;
+        ++z.fired;
+      }
+    }
+    z.fn.push_back((used->natural_frequency_hz - fn) / used->natural_frequency_hz_std);
+    z.zeta.push_back((used->damping_ratio - zeta) / used->damping_ratio_std);
+    z.se_fn += std::pow(used->natural_frequency_hz - fn, 2);
+    z.se_z += std::pow(used->damping_ratio - zeta, 2);
+  }
+  return z;
+}
+
+TEST(FrfFit, ReweightedRefitUnderMultiplicativeNoiseIsHonest) {
+  struct Config {
+    FrfModel model;
+    double fn, zeta, p;
+  };
+  const Config configs[] = {{FrfModel::kReceptance, 10.0, 0.005, 0.02},
+                            {FrfModel::kReceptance, 10.0, 0.02, 0.05},
+                            {FrfModel::kMobility, 250.0, 0.01, 0.05},
+                            {FrfModel::kAccelerance, 3.0, 0.05, 0.03}};
+  std::uint64_t seed = 77;
+  for (const Config& c : configs) {
+    const ZScores z = multiplicative_z(c.model, c.fn, c.zeta, c.p, seed++);
+    const std::string what = std::string(to_string(c.model)) + " zeta " + std::to_string(c.zeta) +
+                             " p " + std::to_string(c.p);
+    std::printf("%s: refitted %d/100, z std f_n %.2f zeta %.2f, +-2 std %.2f %.2f, RMSE "
+                "refit/plain f_n %.2f zeta %.2f\n",
+                what.c_str(), z.fired, std_of(z.fn), std_of(z.zeta), within_two(z.fn),
+                within_two(z.zeta), std::sqrt(z.se_fn / z.se_fn_plain),
+                std::sqrt(z.se_z / z.se_z_plain));
+    EXPECT_GE(z.fired, 95) << what;  // refitted and kept
+    ASSERT_EQ(z.fn.size(), 100u) << what;
+    EXPECT_GT(std_of(z.fn), 0.8) << what;
+    EXPECT_LT(std_of(z.fn), 1.25) << what;
+    EXPECT_GT(std_of(z.zeta), 0.8) << what;
+    EXPECT_LT(std_of(z.zeta), 1.25) << what;
+    EXPECT_GE(within_two(z.fn), 0.90) << what;
+    EXPECT_GE(within_two(z.zeta), 0.90) << what;
+    EXPECT_LT(z.se_fn, 1.05 * 1.05 * z.se_fn_plain) << what;
+    EXPECT_LT(z.se_z, 1.05 * 1.05 * z.se_z_plain) << what;
+  }
+}
+
+// White additive noise: the refit is not kept (its likelihood ratio against constant noise stays
+// below 10) on at least 98 of 100 records, so nothing changes.
+TEST(FrfFit, WhiteNoiseKeepsTheUnweightedFit) {
+  const double fn = 10.0, zeta = 0.005;  // one line in the half-power band
+  Frf clean;
+  for (int j = 0; j < 200; ++j) {
+    const double f = fn * (0.1 + 1.9 * j / 199.0);
+    clean.f.push_back(f);
+    clean.h.push_back(frf_shape(FrfModel::kReceptance, f / fn, zeta));
+  }
+  std::mt19937_64 rng(4242);
+  std::normal_distribution<double> n(0.0, 2e-3 * 100.0);  // 0.2 % of the peak |H| = 100
+  int fired = 0;
+  for (int k = 0; k < 100; ++k) {
+    Frf d = clean;
+    for (Complex& h : d.h) h += Complex(n(rng), n(rng));
+    const FrfFitOptions o = start(FrfModel::kReceptance, fn, zeta * 1.1);
+    auto plain = fit_frf(d.f, d.h, {}, o);
+    ASSERT_TRUE(plain.has_value());
+    EXPECT_FALSE(plain->noise_model.has_value());
+    if (!plain->heteroscedastic) continue;
+    // Asked for by the sandwich's ratio (one line or two in the half-power band): the
+    // likelihood keeps constant noise.
+    fired += refit_for_growing_noise(d.f, d.h, *plain, o).has_value() ? 1 : 0;
+  }
+  EXPECT_LE(fired, 2);
+}
+
 }  // namespace
 }  // namespace sdofid

@@ -472,6 +472,47 @@ TEST(IdentifyFrf, MagnitudeOnlyMassAndCurves) {
 }
 
 // The shared case set: f_n within 1 %, zeta within 10 % (15 % for frf_sparse_stepped).
+// The hook of issue 22 item 2: an FRF with multiplicative noise (5 %, the shape not given) is
+// refitted with weights 1 / |H_model| and says so; its 95 % intervals cover the truth about as
+// often as they should over 40 seeded records (at least 34: 95 % expected, 34 is 2.9 binomial
+// std below); the same FRFs with white additive noise keep the unweighted fit (no refit, no
+// warning) on at least 39 of 40 (the Breusch-Pagan test's level is 0.1 %).
+TEST(IdentifyFrf, MultiplicativeNoiseIsRefittedWhiteIsNot) {
+  constexpr int kRecords = 40;
+  const std::string said = "noise grows with |H|";
+  int covered_fn = 0, covered_z = 0, refitted = 0, white_refitted = 0;
+  for (int k = 0; k < kRecords; ++k) {
+    FrfSimulation sim;
+    sim.natural_frequency_hz = 40.0;
+    sim.damping_ratio = 0.02;
+    sim.min_frequency_hz = 4.0;
+    sim.max_frequency_hz = 80.0;
+    sim.lines = 200;
+    FrfRecord frf = simulate_frf(sim);
+    FrfRecord white = frf;
+    std::mt19937_64 rng(900 + k);
+    std::normal_distribution<double> n(0.0, 0.05 / std::sqrt(2.0));
+    double peak = 0;
+    for (const Complex& h : frf.response) peak = std::max(peak, std::abs(h));
+    std::normal_distribution<double> a(0.0, 2e-3 * peak);
+    for (Complex& h : frf.response) h *= Complex(1.0 + n(rng), n(rng));
+    for (Complex& h : white.response) h += Complex(a(rng), a(rng));
+    auto id = identify_frf(frf, {});
+    ASSERT_TRUE(id.has_value()) << id.error().message;
+    refitted += has_warning(*id, said) ? 1 : 0;
+    const Estimate& e = id->recommended;
+    covered_fn += std::abs(e.natural_frequency_hz - 40.0) <= 1.96 * e.natural_frequency_hz_std;
+    covered_z += std::abs(e.damping_ratio - 0.02) <= 1.96 * e.damping_ratio_std;
+    auto w = identify_frf(white, {});
+    ASSERT_TRUE(w.has_value()) << w.error().message;
+    white_refitted += has_warning(*w, said) ? 1 : 0;
+  }
+  EXPECT_GE(refitted, kRecords - 1);
+  EXPECT_GE(covered_fn, 34);
+  EXPECT_GE(covered_z, 34);
+  EXPECT_LE(white_refitted, 1);
+}
+
 TEST(IdentifyFrf, SharedCases) {
   std::ifstream in(kShared / "cases" / "manifest.json");
   ASSERT_TRUE(in) << "no manifest";

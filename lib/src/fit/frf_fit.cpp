@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <optional>
 
 #include "fit/ceres_support.hpp"
 #include "dsp/median.hpp"
@@ -518,7 +519,8 @@ void widen_by_sandwich(const Data& d, Blocks& b, ceres::Problem& problem, FrfFit
   const double z_std = r.damping_ratio * std::sqrt((*c)(1, 1));
   const bool far_apart = fn_std > kSandwichRatio * r.natural_frequency_hz_std ||
                          z_std > kSandwichRatio * r.damping_ratio_std;
-  if (!far_apart && !noise_grows_with_magnitude(d, res, static_cast<std::size_t>(gs))) return;
+  r.noise_grows_with_magnitude = noise_grows_with_magnitude(d, res, static_cast<std::size_t>(gs));
+  if (!far_apart && !r.noise_grows_with_magnitude) return;
   r.heteroscedastic = true;
   r.natural_frequency_hz_std = std::max(r.natural_frequency_hz_std, fn_std);
   r.damping_ratio_std = std::max(r.damping_ratio_std, z_std);
@@ -634,4 +636,135 @@ std::vector<Complex> evaluate_frf_fit(const FrfFitResult& fit, std::span<const d
   return out;
 }
 
+
+namespace {
+
+// Iteratively reweighted least squares for a variance that grows with the signal (Carroll &
+// Ruppert 1988, "Transformation and Weighting in Regression", section 2.1: generalised least
+// squares with an estimated variance function; two iterations from the unweighted fit attain
+// the efficiency of known weights, more add nothing asymptotically).
+constexpr int kReweightPasses = 2;
+// The variance function's smallest value relative to its largest: sigma within 60 dB of each
+// other (a convention: the floor coherence_noise_std puts at 0.02 max|H| is for noisy measured
+// |H|; here |H_model| is smooth, and a floor that low leaves 1 / |H| unchanged over the
+// 0.1-2 f_n tables of bench/coverage.cpp), so that a line where the model is near zero cannot
+// take a weight without bound.
+constexpr double kMinVarianceRatio = 1e-6;
+// The weighted refit is kept when its noise model explains the residuals better than constant
+// noise by a likelihood ratio 2 ln LR = m ln(cost_constant / cost_weighted) (both Gaussian, one
+// scale parameter each, so the difference of their BICs too) beyond 10: "very strong" evidence
+// (Kass & Raftery 1995, J. Am. Stat. Assoc. 90, 773, section 3.2). On white noise the
+// Breusch-Pagan test's level is 0.1 %, but the sandwich's ratio to the classical std also asks
+// for the refit there (with one line in the half-power band, on about half the records of
+// bench/coverage.cpp's white control): this keeps those unweighted.
+constexpr double kMinLikelihoodRatio = 10.0;
+
+// The data as fit_frf sees them (|H| for magnitude-only fits, conjugated when fitted so) and the
+// model of `fit` there, lines with f > 0 only.
+struct LinesAndModel {
+  std::vector<double> f;
+  std::vector<Complex> y, m;
+};
+
+LinesAndModel lines_and_model(std::span<const double> frequency_hz,
+                              std::span<const Complex> response, const FrfFitResult& fit) {
+  LinesAndModel out;
+  for (std::size_t j = 0; j < frequency_hz.size(); ++j) {
+    if (!(frequency_hz[j] > 0.0)) continue;
+    out.f.push_back(frequency_hz[j]);
+    out.y.push_back(fit.magnitude_only ? Complex(std::abs(response[j].real()), 0.0) : response[j]);
+  }
+  out.m = evaluate_frf_fit(fit, out.f);
+  return out;
+}
+
+// sigma_j^2 = b |H_model_j|^2 + a, b the mean of |e_j|^2 / |H_model_j|^2 over the lines (the
+// maximum-likelihood b of Gaussian noise of that variance: b = p^2 for H (1 + eps),
+// E|eps|^2 = p^2), a = kMinVarianceRatio b max |H_model|^2 the floor. An additive term
+// estimated from the residuals as well (a + b |H|^2 by least squares of |e_j|^2) was tried and
+// dropped: with one to four lines in the half-power band its a comes out 10-100 x too large,
+// the lines off resonance then take too small a weight, their small weighted residuals pull s^2
+// down and the std of f_n and zeta came out 20-30 % short (tests/fit/frf_fit_test.cpp's
+// configurations: z-score std 1.2-1.33 against 0.87-1.07 with a = 0). Where an additive floor
+// dominates off resonance, 1 / |H| overweights those lines: s^2 then grows and the std errs
+// large, not small. Nothing when the residuals are zero or not finite.
+std::optional<FrfNoiseModel> variance_function(const LinesAndModel& lm) {
+  double largest = 0;
+  for (const Complex& m : lm.m) largest = std::max(largest, std::norm(m));
+  const double floor = kMinVarianceRatio * largest;
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t j = 0; j < lm.f.size(); ++j) {
+    const double x = std::max(std::norm(lm.m[j]), floor), u = std::norm(lm.y[j] - lm.m[j]);
+    if (!(x > 0.0) || !std::isfinite(x) || !std::isfinite(u)) continue;
+    sum += u / x;
+    ++count;
+  }
+  if (count == 0 || !(sum > 0.0) || !std::isfinite(sum)) return std::nullopt;
+  FrfNoiseModel n;
+  n.relative_variance = sum / static_cast<double>(count);
+  n.additive_variance = n.relative_variance * floor;
+  return n;
+}
+
+}  // namespace
+
+double FrfNoiseModel::variance(double model_norm) const {
+  return additive_variance + relative_variance * model_norm;
+}
+
+Expected<FrfFitResult> refit_for_growing_noise(std::span<const double> frequency_hz,
+                                               std::span<const Complex> response,
+                                               const FrfFitResult& first,
+                                               const FrfFitOptions& options) {
+  if (response.size() != frequency_hz.size())
+    return make_error(ErrorCode::kInvalidArgument,
+                      "refit_for_growing_noise: frequency and response differ in length");
+  FrfFitResult fit = first;
+  std::optional<FrfNoiseModel> noise;
+  bool refitted = false;
+  for (int pass = 0; pass < kReweightPasses; ++pass) {
+    const LinesAndModel lm = lines_and_model(frequency_hz, response, fit);
+    const std::optional<FrfNoiseModel> next = variance_function(lm);
+    if (!next) break;
+    noise = next;
+    std::vector<double> sigma(frequency_hz.size(), 0.0);
+    const std::vector<Complex> model = evaluate_frf_fit(fit, frequency_hz);
+    for (std::size_t j = 0; j < sigma.size(); ++j) sigma[j] = std::sqrt(noise->variance(std::norm(model[j])));
+    FrfFitOptions o = options;
+    o.initial_natural_frequency_hz = fit.natural_frequency_hz;
+    o.initial_damping_ratio = fit.damping_ratio;
+    o.initial_search = false;  // from the previous pass's solution
+    Expected<FrfFitResult> r = fit_frf(frequency_hz, response, sigma, o);
+    if (!r || !r->converged || !r->covariance_ok) break;
+    // fit_frf scales the weights to median 1; on the scale of sigma's geometric mean 1 instead,
+    // 2 cost is the weighted RSS whose m ln(2 cost / m) is the Gaussian -2 log-likelihood up to
+    // the same constant as an unweighted fit's (sum ln sigma_j = 0), so BICs still compare.
+    std::vector<double> inverse;
+    double log_sum = 0.0;
+    for (std::size_t j = 0; j < sigma.size(); ++j) {
+      if (!(frequency_hz[j] > 0.0)) continue;
+      inverse.push_back(1.0 / sigma[j]);
+      log_sum += std::log(sigma[j]);
+    }
+    const double med = detail::median(inverse);
+    const double geometric = std::exp(log_sum / static_cast<double>(inverse.size()));
+    r->weighted_cost *= med * med * geometric * geometric;
+    fit = std::move(*r);
+    refitted = true;
+  }
+  if (!refitted)
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "refit_for_growing_noise: the noise does not grow with |H|, or the weighted "
+                      "refit did not converge");
+  const double m = static_cast<double>(fit.residuals);
+  const double ratio = m * std::log(first.weighted_cost / fit.weighted_cost);
+  if (!(ratio > kMinLikelihoodRatio))
+    return make_error(ErrorCode::kNotIdentifiable,
+                      "refit_for_growing_noise: noise proportional to |H| fits no better than "
+                      "constant noise (2 ln LR = " + std::to_string(ratio) + ")");
+  fit.noise_model = noise;
+  fit.noise_model->likelihood_ratio = ratio;
+  return fit;
+}
 }  // namespace sdofid

@@ -533,6 +533,29 @@ void try_real_gain(std::span<const double> f_band, std::span<const Complex> h_ba
   }
 }
 
+// Where the residuals look heteroscedastic (the fit's Breusch-Pagan test, or its sandwich std
+// twice the classical one) and no coherence weighted the lines, the final fit again with
+// weights 1 / |H_model| (refit_for_growing_noise), kept where that noise model's likelihood is
+// very strongly better: efficient, and its s^2 (J^T J)^-1 honest (bench/coverage.cpp).
+void reweight_for_growing_noise(std::span<const double> f_band, std::span<const Complex> h_band,
+                                FrfFitStage& st, std::vector<std::string>& warnings) {
+  if (!st.fit || !st.fit->heteroscedastic || !st.noise_std.empty()) return;
+  FrfFitOptions o = st.options;
+  o.upper_residual = o.lower_residual = st.residual_terms;
+  o.real_gain = st.real_gain;
+  auto refit = refit_for_growing_noise(f_band, h_band, *st.fit, o);
+  if (!refit) return;
+  const FrfNoiseModel& n = *refit->noise_model;
+  warnings.push_back("the FRF's noise grows with |H| (about " +
+                     num(100.0 * std::sqrt(n.relative_variance), 2) + " % of |H| and " +
+                     num(std::sqrt(n.additive_variance), 2) +
+                     " absolute per line, 2 ln LR = " + num(n.likelihood_ratio, 3) +
+                     " against constant noise): refitted with weights 1 / sqrt(" +
+                     num(n.additive_variance, 3) + " + " + num(n.relative_variance, 3) +
+                     " |H|^2)");
+  st.fit = std::move(refit);
+}
+
 }  // namespace
 
 FrfFitStage frf_fit_stage(const FrfLines& lines, const FrfBand& band, const FrfStart& start,
@@ -579,6 +602,7 @@ FrfFitStage frf_fit_stage(const FrfLines& lines, const FrfBand& band, const FrfS
     }
   }
   if (st.fit && frf.has_phase) try_real_gain(f_band, h_band, st);
+  reweight_for_growing_noise(f_band, h_band, st, warnings);
   return st;
 }
 

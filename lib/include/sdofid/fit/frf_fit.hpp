@@ -3,6 +3,7 @@
 #include <complex>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,6 +45,20 @@ struct FrfFitOptions {
   int max_iterations = 100;
 };
 
+/// The noise of an FRF whose noise grows with the signal, as refit_for_growing_noise estimates
+/// it from the residuals: E|e_j|^2 = additive_variance + relative_variance |H_model_j|^2 per
+/// line (both components together, in the data's units squared). Multiplicative noise
+/// H (1 + eps), E|eps|^2 = p^2, has relative_variance p^2; additive_variance is a floor.
+struct FrfNoiseModel {
+  double additive_variance = 0.0;
+  double relative_variance = 0.0;
+  /// 2 ln LR of this noise model against constant noise at the two fits' optima (> 10 where
+  /// refit_for_growing_noise keeps the refit).
+  double likelihood_ratio = 0.0;
+  /// additive_variance + relative_variance * model_norm (model_norm = |H_model|^2).
+  [[nodiscard]] double variance(double model_norm) const;
+};
+
 /// Result of fit_frf, in the spirit of ceres::Solver::Summary.
 struct FrfFitResult {
   FrfModel model = FrfModel::kReceptance;
@@ -66,6 +81,13 @@ struct FrfFitResult {
   /// The residuals grow with |H| (a Breusch-Pagan test): the standard errors of f_n and zeta are
   /// then the larger of s^2 (J^T J)^-1's and the heteroscedasticity-consistent sandwich's.
   bool heteroscedastic = false;
+  /// The Breusch-Pagan test alone fired (chi^2(1) > 10.83, level 0.1 %): the squared residuals
+  /// grow with |H|^2. Not set by the sandwich's ratio to the classical std (which, with one or
+  /// two lines in the half-power band, exceeds 2 on white noise too): what refit_for_growing_noise
+  /// is for.
+  bool noise_grows_with_magnitude = false;
+  /// Set by refit_for_growing_noise: the variance function whose 1 / sigma_j weighted the fit.
+  std::optional<FrfNoiseModel> noise_model;
   std::string termination;     ///< solver message
   int iterations = 0;
   std::size_t residuals = 0;  ///< 2 per line (1 per line for magnitude-only fits)
@@ -104,6 +126,25 @@ struct FrfFitResult {
                                              std::span<const std::complex<double>> response,
                                              std::span<const double> noise_std,
                                              const FrfFitOptions& options);
+
+/// The fit again where its noise grows with |H| (FrfFitResult::noise_grows_with_magnitude: multiplicative
+/// noise, issue 22 item 2): iteratively reweighted least squares (Carroll & Ruppert 1988,
+/// "Transformation and Weighting in Regression", sections 2.1 and 3.2), two passes, each
+///   1. sigma_j^2 = b |H_model_j|^2 + a from the previous fit (`first` in the first pass):
+///      b = mean |e_j|^2 / |H_model_j|^2 over the lines (its maximum-likelihood value), a the
+///      floor 1e-6 b max |H_model|^2 (sigma within 60 dB);
+///   2. fit_frf with noise_std sigma_j, started at the previous solution, no start search.
+/// With weights 1 / sigma_j the estimate is the (Gaussian) maximum-likelihood one, efficient, and
+/// s^2 (J^T J)^-1 holds (the lines at the resonance no longer carry both the information and the
+/// most noise). `options` are the first fit's (model, conjugate, residual terms, real gain).
+/// weighted_cost is on the scale of sigma's geometric mean 1, so that BIC compares it with an
+/// unweighted fit's; noise_model holds a, b and 2 ln LR = m ln(first cost / weighted cost), the
+/// Gaussian likelihood ratio of the two noise models. Errors: kNotIdentifiable when no weighted
+/// fit converged with a covariance, or 2 ln LR <= 10 (Kass & Raftery 1995's "very strong"
+/// evidence not reached: `first`, unweighted, stays).
+[[nodiscard]] Expected<FrfFitResult> refit_for_growing_noise(
+    std::span<const double> frequency_hz, std::span<const std::complex<double>> response,
+    const FrfFitResult& first, const FrfFitOptions& options);
 
 /// The fitted model at `frequency_hz` (complex; |model| in the real part for magnitude-only fits).
 [[nodiscard]] std::vector<std::complex<double>> evaluate_frf_fit(
