@@ -29,6 +29,8 @@ set(SDOFID_SOURCES
   src/io/frf.cpp
   src/io/frf_quantity.cpp
   src/io/gaps.cpp
+  src/io/loaders.cpp
+  src/io/lvm.cpp
   src/io/sound.cpp
   src/io/uff.cpp
   src/model/crlb.cpp
@@ -61,6 +63,7 @@ set(SDOFID_PRIVATE_HEADERS
   src/io/csv_head.hpp
   src/io/csv_text.hpp
   src/io/file_kind.hpp
+  src/io/loaders.hpp
   src/output/format.hpp
   src/pipeline/check_options.hpp
   src/pipeline/damping_model.hpp
@@ -94,6 +97,7 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/io/frf.hpp
   sdofid/io/frf_quantity.hpp
   sdofid/io/gaps.hpp
+  sdofid/io/lvm.hpp
   sdofid/io/sound.hpp
   sdofid/io/uff.hpp
   sdofid/model/crlb.hpp

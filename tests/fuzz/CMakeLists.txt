@@ -10,7 +10,7 @@ add_executable(sdofid-fuzz-corpus make_corpus.cpp)
 target_link_libraries(sdofid-fuzz-corpus PRIVATE sdofid_fuzz_harness)
 
 if(SDOFID_FUZZ)
-  set(SDOFID_FUZZ_HARNESSES csv frf uff api file plot)
+  set(SDOFID_FUZZ_HARNESSES csv frf uff lvm api file plot)
   foreach(name ${SDOFID_FUZZ_HARNESSES})
     add_executable(fuzz_${name} fuzz_main.cpp)
     target_compile_definitions(fuzz_${name} PRIVATE SDOFID_FUZZ_HARNESS=${name}_one)

@@ -15,6 +15,7 @@
 #include "fuzz/invariants.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
+#include "sdofid/io/lvm.hpp"
 #include "sdofid/io/uff.hpp"
 #include "sdofid/output/plot.hpp"
 #include "sdofid/output/report.hpp"
@@ -223,6 +224,17 @@ void uff_one(Bytes data) {
   }
 }
 
+void lvm_one(Bytes data) {
+  const auto lvm = parse_lvm(as_text(data), "fuzz.lvm");
+  if (!lvm) {
+    check_error(lvm.error(), "parse_lvm");
+    return;
+  }
+  check_time_record(lvm->record);
+  require(lvm->segments >= 1, "parse_lvm: no segment without an error");
+  require(!lvm->describe().empty(), "LvmRecord::describe: empty");
+}
+
 void api_one(Bytes data) {
   const ApiInput in = decode_api_input(data);
   const auto& a = in.arrays;
@@ -288,9 +300,10 @@ void plot_one(Bytes data) {
 }
 
 std::span<const Harness> harnesses() {
-  static constexpr std::array<Harness, 6> kAll{{{"csv", &csv_one},
+  static constexpr std::array<Harness, 7> kAll{{{"csv", &csv_one},
                                                 {"frf", &frf_one},
                                                 {"uff", &uff_one},
+                                                {"lvm", &lvm_one},
                                                 {"api", &api_one},
                                                 {"file", &file_one},
                                                 {"plot", &plot_one}}};

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "fuzz/harness.hpp"
+#include "io/lvm_writer.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/uff.hpp"
 
@@ -248,6 +249,29 @@ void time_record_seeds(Writer& w, const fs::path& samples, const fs::path& share
   }
 }
 
+// LabVIEW seeds: the first rows of two sample records in each layout LabVIEW writes (X_Columns
+// One/No/Multi, tab or comma, decimal comma, several segments).
+void lvm_seeds(Writer& w, const fs::path& samples) {
+  using sdofid::test::LvmLayout;
+  const std::vector<double> one = column(samples / "decay_light.csv", 1, kSeedLines);
+  const std::vector<double> t = column(samples / "sweep_force_acc.csv", 0, kSeedLines);
+  const std::vector<double> in = column(samples / "sweep_force_acc.csv", 1, kSeedLines);
+  const std::vector<double> out = column(samples / "sweep_force_acc.csv", 2, kSeedLines);
+  const std::vector<double> t1 = column(samples / "decay_light.csv", 0, kSeedLines);
+  if (one.size() < 2 || t.size() < 2 || in.size() != out.size()) return;
+  const double dt1 = t1[1] - t1[0], dt = t[1] - t[0];
+  const std::pair<const char*, LvmLayout> layouts[] = {
+      {"one_tab", {"One", '\t', '.', 1}}, {"no_x_tab", {"No", '\t', '.', 1}},
+      {"multi_comma", {"Multi", ',', '.', 1}}, {"decimal_comma", {"One", '\t', ',', 1}},
+      {"three_segments", {"One", '\t', '.', 3}}};
+  for (const auto& [name, l] : layouts) {
+    w.put("lvm", std::string("decay_") + name + ".lvm",
+          sdofid::test::lvm_text({one}, {"Velocity"}, {"mm/s"}, dt1, l));
+    w.put("lvm", std::string("sweep_") + name + ".lvm",
+          sdofid::test::lvm_text({in, out}, {"Force", "Acceleration"}, {"N", "m/s^2"}, dt, l));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -267,6 +291,7 @@ int main(int argc, char** argv) {
   frf_seeds(w, samples);
   uff_seeds(w, samples, tmp);
   api_seeds(w, samples);
+  lvm_seeds(w, samples);
   fs::remove_all(tmp);
   std::printf("%zu seed files written under %s\n", w.count(), out.string().c_str());
   return 0;

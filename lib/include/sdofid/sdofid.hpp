@@ -24,6 +24,7 @@
 #include "sdofid/io/frf.hpp"
 #include "sdofid/io/frf_quantity.hpp"
 #include "sdofid/io/gaps.hpp"
+#include "sdofid/io/lvm.hpp"
 #include "sdofid/io/sound.hpp"
 #include "sdofid/io/uff.hpp"
 #include "sdofid/model/crlb.hpp"

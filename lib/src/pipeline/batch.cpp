@@ -18,10 +18,10 @@
 #include <thread>
 
 #include "io/file_kind.hpp"
+#include "io/loaders.hpp"
 #include "output/format.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/gaps.hpp"
-#include "sdofid/io/sound.hpp"
 #include "sdofid/io/frf.hpp"
 #include "sdofid/output/report.hpp"
 #include "sdofid/fit/sweep.hpp"
@@ -189,15 +189,16 @@ std::vector<BatchItem> identify_batch(std::span<const std::filesystem::path> pat
 }
 
 namespace {
-// load_time_record with its gaps repaired as identify_file repairs them (a sound file as
-// read_sound reads it).
+// load_time_record with its gaps repaired as identify_file repairs them (a sound, LabVIEW or
+// MATLAB file as its loader reads it, io/loaders.hpp).
 Expected<TimeRecord> load_gap_free(const std::filesystem::path& path, const TimeRecordOptions& to) {
-  if (is_sound_file(path)) {
-    auto sound = read_sound(path);
-    if (!sound) return std::unexpected(sound.error());
-    return std::move(sound->record);
+  Expected<TimeRecord> rec = make_error(ErrorCode::kInternal, "");
+  if (auto loaded = detail::read_with_loader(path, detail::LoaderOptions{})) {
+    if (!*loaded) return std::unexpected(loaded->error());
+    rec = std::move((*loaded)->record);
+  } else {
+    rec = load_time_record(path, to);
   }
-  auto rec = load_time_record(path, to);
   if (!rec) return rec;
   if (auto gaps = bridge_gaps(*rec); !gaps) return std::unexpected(gaps.error());
   return rec;
@@ -267,12 +268,12 @@ Expected<std::vector<std::filesystem::path>> list_records(const std::filesystem:
     if (ec)
       return make_error(ErrorCode::kIo, "cannot list the directory: " + ec.message(), dir.string());
     const std::string e = detail::lower_extension(it->path());
-    if ((e == ".csv" || e == ".uff" || e == ".unv" || is_sound_file(it->path())) &&
+    if ((e == ".csv" || e == ".uff" || e == ".unv" || detail::is_loader_file(it->path())) &&
         it->is_regular_file(ec))
       out.push_back(it->path());
   }
   if (out.empty())
-    return make_error(ErrorCode::kIo, "the directory holds no record (*.csv, *.uff, *.unv, *.wav, *.flac, ...)",
+    return make_error(ErrorCode::kIo, "the directory holds no record (*.csv, *.uff, *.unv, *.wav, *.flac, *.lvm, ...)",
                       dir.string());
   std::sort(out.begin(), out.end());
   return out;

@@ -7,11 +7,11 @@
 #include <vector>
 
 #include "io/file_kind.hpp"
+#include "io/loaders.hpp"
 #include "output/format.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
 #include "sdofid/io/gaps.hpp"
-#include "sdofid/io/sound.hpp"
 #include "sdofid/pipeline/ambient.hpp"
 #include "sdofid/pipeline/classify.hpp"
 #include "sdofid/pipeline/hits.hpp"
@@ -222,6 +222,19 @@ Expected<Identification> from_uff(const std::filesystem::path& path, const FileO
 }
 
 
+// A time record that may have gaps (NaN samples): repaired first (the longest gap-free part,
+// io/gaps.hpp; a result from fewer samples than measured is suspect), then identified.
+Expected<Identification> from_gappy_record(TimeRecord& rec, const FileOptions& o) {
+  auto gaps = bridge_gaps(rec);
+  if (!gaps) return std::unexpected(gaps.error());
+  auto id = from_time_record(rec, o);
+  if (id && gaps->any()) {
+    id->warnings.push_back(gaps->describe());
+    add_suspicion(*id, Suspicion::kMissingSamples);
+  }
+  return id;
+}
+
 // A delimited text table: an FRF table, or a time record (its gaps repaired first: the
 // longest gap-free part, io/gaps.hpp; a result from fewer samples than measured is suspect).
 Expected<Identification> from_table(const std::filesystem::path& path, const FileOptions& o) {
@@ -236,26 +249,18 @@ Expected<Identification> from_table(const std::filesystem::path& path, const Fil
   to.sample_rate_hz = o.sample_rate_hz;
   auto rec = to_time_record(std::move(*table), to);
   if (!rec) return std::unexpected(rec.error());
-  auto gaps = bridge_gaps(*rec);
-  if (!gaps) return std::unexpected(gaps.error());
-  auto id = from_time_record(*rec, o);
-  if (id && gaps->any()) {
-    id->warnings.push_back(gaps->describe());
-    add_suspicion(*id, Suspicion::kMissingSamples);
-  }
-  return id;
+  return from_gappy_record(*rec, o);
 }
 
-// A sound file (io/sound.hpp): its header's rate; how its samples were scaled is reported.
-Expected<Identification> from_sound(const std::filesystem::path& path, const FileOptions& o) {
-  auto sound = read_sound(path);
-  if (!sound) return std::unexpected(sound.error());
-  auto id = from_time_record(sound->record, o);
+// A file a format loader reads (io/loaders.hpp: sound, LabVIEW, MATLAB): what the loader read
+// is reported, and a --fs the file's own rate overrides is said not to apply.
+Expected<Identification> from_loaded(detail::LoadedRecord& loaded, const FileOptions& o) {
+  auto id = from_gappy_record(loaded.record, o);
   if (!id) return id;
-  id->warnings.push_back(sound->describe());
-  if (o.sample_rate_hz) {
-    id->warnings.push_back("--fs does not apply: the sound file's header states the sample rate (" +
-                           detail::significant(sound->record.sample_rate_hz, 6) + " Hz)");
+  id->warnings.push_back(loaded.description);
+  if (o.sample_rate_hz && !loaded.rate_stated_by.empty()) {
+    id->warnings.push_back("--fs does not apply: " + loaded.rate_stated_by + " states the sample rate (" +
+                           detail::significant(loaded.record.sample_rate_hz, 6) + " Hz)");
   }
   return id;
 }
@@ -271,7 +276,10 @@ Expected<Identification> identify_file(const std::filesystem::path& path, const 
     return make_error(ErrorCode::kIo, "is a directory, not a record", path.string());
   }
   if (detail::is_uff_file(path)) return from_uff(path, o);
-  if (is_sound_file(path)) return from_sound(path, o);
+  if (auto loaded = detail::read_with_loader(path, detail::LoaderOptions{})) {
+    if (!*loaded) return std::unexpected(loaded->error());
+    return from_loaded(**loaded, o);
+  }
 
   return from_table(path, o);
 }
