@@ -7,17 +7,12 @@
 #include <cstdio>
 #include <string>
 
+#include "output/format.hpp"
 #include "sdofid/estimators/backbone.hpp"
 #include "sdofid/pipeline/qualify.hpp"
 
 namespace sdofid::detail {
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 void drop_nonlinear(Identification& id) {
   std::erase(id.suspicions, Suspicion::kNonlinear);

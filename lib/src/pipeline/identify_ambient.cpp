@@ -4,6 +4,7 @@
 //   bootstrap) -> recommendation, agreement, record-length rule -> several channels: FDD.
 #include "sdofid/pipeline/ambient.hpp"
 
+#include "output/format.hpp"
 #include "pipeline/modes.hpp"
 #include "sdofid/pipeline/qualify.hpp"
 
@@ -26,6 +27,9 @@
 
 namespace sdofid {
 namespace {
+
+using detail::fmt;
+using detail::sigmas_apart;
 
 // --- The stationarity test (classify_stationarity). ---
 // 16 blocks: each holds 1/16 of the record, so a stationary record of the field's length
@@ -112,12 +116,6 @@ constexpr double kRefuseCorrelationTimes = 10.0;
 // Estimates that differ by more than 3 combined standard errors disagree.
 constexpr double kDisagreementSigmas = 3.0;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
-std::string fmt(const char* f, double v) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 double median_of(std::vector<double> v) {
   if (v.empty()) return kNaN;
@@ -601,8 +599,7 @@ std::size_t recommend(const std::vector<Estimate>& es) {
 }
 
 bool disagree(const Estimate& a, const Estimate& b, double Estimate::*value, double Estimate::*std_of) {
-  const double s = std::hypot(a.*std_of, b.*std_of);
-  return std::isfinite(s) && std::abs(a.*value - b.*value) > kDisagreementSigmas * s;
+  return sigmas_apart(a.*value, a.*std_of, b.*value, b.*std_of) > kDisagreementSigmas;
 }
 
 void check_agreement(Identification& id) {

@@ -29,15 +29,6 @@ constexpr double kResidualEnvelope = 0.01;
 // apart in f_n differ by more than a user can read off a plotted FRF: the result is suspect.
 constexpr double kSuspectBandwidthFraction = 0.5;
 
-// The larger of the f_n and zeta differences of two estimates, in combined standard errors.
-double sigmas_apart(const Estimate& a, const Estimate& b) {
-  const double df = std::abs(a.natural_frequency_hz - b.natural_frequency_hz) /
-                    std::hypot(a.natural_frequency_hz_std, b.natural_frequency_hz_std);
-  const double dz = std::abs(a.damping_ratio - b.damping_ratio) /
-                    std::hypot(a.damping_ratio_std, b.damping_ratio_std);
-  return std::max(std::isnan(df) ? 0.0 : df, std::isnan(dz) ? 0.0 : dz);
-}
-
 // The FRF of the hit replaces the time fit when it is the better determined and the two agree
 // within kDisagreeSigmas combined standard errors (one mode seen two ways). When they do not,
 // one error bar is wrong: the time fit of the free decay (THEORY.md section 7) is kept and a
@@ -45,7 +36,7 @@ double sigmas_apart(const Estimate& a, const Estimate& b) {
 void choose_impact_estimate(Identification& id, const Estimate& fe) {
   if (!fe.valid) return;
   const Estimate& te = id.recommended;
-  const double apart = sigmas_apart(te, fe);
+  const double apart = detail::sigmas_apart(te, fe);
   if (apart <= kDisagreeSigmas) {
     if (detail::relative_error(fe) < detail::relative_error(te)) id.recommended = fe;
     return;

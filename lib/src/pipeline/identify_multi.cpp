@@ -68,10 +68,10 @@ std::vector<std::string> disagreements(const std::vector<ChannelResult>& ch) {
   for (std::size_t i = 0; i < ch.size(); ++i) {
     for (std::size_t j = i + 1; j < ch.size(); ++j) {
       const ModeEstimate &a = ch[i].estimate, &b = ch[j].estimate;
-      const double sf = std::hypot(a.natural_frequency_hz_std, b.natural_frequency_hz_std);
-      const double sz = std::hypot(a.damping_ratio_std, b.damping_ratio_std);
-      const bool f_off = std::abs(a.natural_frequency_hz - b.natural_frequency_hz) > kDisagreeSigmas * sf;
-      const bool z_off = std::abs(a.damping_ratio - b.damping_ratio) > kDisagreeSigmas * sz;
+      const bool f_off = detail::sigmas_apart(a.natural_frequency_hz, a.natural_frequency_hz_std,
+                                      b.natural_frequency_hz, b.natural_frequency_hz_std) > kDisagreeSigmas;
+      const bool z_off = detail::sigmas_apart(a.damping_ratio, a.damping_ratio_std, b.damping_ratio,
+                                      b.damping_ratio_std) > kDisagreeSigmas;
       if (!f_off && !z_off) continue;
       w.push_back("the channels " + ch[i].channel + " and " + ch[j].channel + " disagree beyond " +
                   "their errors: f_n " + num(a.natural_frequency_hz, 6) + " and " +

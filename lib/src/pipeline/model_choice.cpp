@@ -11,6 +11,7 @@
 #include "output/format.hpp"
 #include "pipeline/check_options.hpp"
 #include "pipeline/frf_route.hpp"
+#include "pipeline/modes.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/pipeline/qualify.hpp"
 
@@ -57,12 +58,6 @@ double bic_of(const Identification& id) {
 bool same_band(const Identification& a, const Identification& b) {
   return a.band && b.band && a.band->low_hz == b.band->low_hz &&
          a.band->high_hz == b.band->high_hz && a.fit.residuals == b.fit.residuals;
-}
-
-// |a - b| in combined standard errors (0 when either has none).
-double sigmas_apart(double a, double sa, double b, double sb) {
-  const double s = std::hypot(sa, sb);
-  return std::isfinite(s) && s > 0.0 ? std::abs(a - b) / s : 0.0;
 }
 
 // "an accelerance", "a mobility".
@@ -121,13 +116,8 @@ Expected<Identification> choose_by_criterion(const FrfRecord& frf, const Identif
     std::snprintf(signed_delta, sizeof signed_delta, "%+.3g", delta);
     text += " (runner-up " + second.model + ", BIC " + signed_delta + ")";
     if (std::abs(delta) < kWeakEvidenceBic) {
-      const Estimate& a = id.recommended;
       const Estimate& b = second.recommended;
-      const double apart = std::max(
-          sigmas_apart(a.natural_frequency_hz, a.natural_frequency_hz_std, b.natural_frequency_hz,
-                       b.natural_frequency_hz_std),
-          sigmas_apart(a.damping_ratio, a.damping_ratio_std, b.damping_ratio,
-                       b.damping_ratio_std));
+      const double apart = detail::sigmas_apart(id.recommended, b);
       std::string w = "the FRF's shape is uncertain: " + id.model + " and " + second.model +
                       " fit it alike (BIC " + num(std::abs(delta), 3) + " apart)";
       if (apart > kPoleDisagreementSigmas) {

@@ -20,6 +20,19 @@ double relative_error(const Estimate& e) noexcept {
   return std::isfinite(r) ? r : std::numeric_limits<double>::infinity();
 }
 
+double sigmas_apart(double a, double sa, double b, double sb) noexcept {
+  const double s = std::hypot(sa, sb);
+  if (!(std::isfinite(s) && s > 0.0)) return 0.0;
+  const double d = std::abs(a - b) / s;
+  return std::isnan(d) ? 0.0 : d;
+}
+
+double sigmas_apart(const Estimate& a, const Estimate& b) noexcept {
+  return std::max(sigmas_apart(a.natural_frequency_hz, a.natural_frequency_hz_std, b.natural_frequency_hz,
+                               b.natural_frequency_hz_std),
+                  sigmas_apart(a.damping_ratio, a.damping_ratio_std, b.damping_ratio, b.damping_ratio_std));
+}
+
 ModeEstimate mode_of(const Estimate& e) {
   ModeEstimate m;
   m.natural_frequency_hz = e.natural_frequency_hz;

@@ -20,6 +20,14 @@ namespace sdofid::detail {
 /// a standard error is missing or unbounded), to choose between estimates.
 [[nodiscard]] double relative_error(const Estimate& estimate) noexcept;
 
+/// |a - b| / hypot(sa, sb): how many combined standard errors apart two estimates of one
+/// quantity are; 0 when the combined error is zero, missing or unbounded, or a value is NaN.
+[[nodiscard]] double sigmas_apart(double a, double sa, double b, double sb) noexcept;
+
+/// The larger of the f_n and zeta differences of two estimates, in combined standard errors
+/// (sigmas_apart of each).
+[[nodiscard]] double sigmas_apart(const Estimate& a, const Estimate& b) noexcept;
+
 /// The four numbers of an estimate as a mode (no amplitude).
 [[nodiscard]] ModeEstimate mode_of(const Estimate& estimate);
 
