@@ -18,6 +18,10 @@ target_link_libraries(bench_accuracy PRIVATE sdofid Threads::Threads)
 add_executable(bench_coverage coverage.cpp)
 target_link_libraries(bench_coverage PRIVATE sdofid)
 
+# False-alarm rate of every suspicion, warning and refusal on clean records (issue 22 item 6).
+add_executable(bench_false_alarms false_alarms.cpp)
+target_link_libraries(bench_false_alarms PRIVATE sdofid)
+
 # Speed and memory of `sdof-id FILE --json` against pandas.read_csv, and the library's stages.
 add_executable(bench_speed speed.cpp)
 target_link_libraries(bench_speed PRIVATE sdofid nlohmann_json::nlohmann_json)
@@ -37,7 +41,9 @@ if(SDOFID_BUILD_TESTS)
                    --markdown ${smoke_dir}/speed.md --svg-dir ${smoke_dir})
   # 5 records per configuration: the bench runs (its numbers: bench/RESULTS.md, 200 per row).
   add_test(NAME bench_coverage_smoke COMMAND bench_coverage --reps 5)
-  set_tests_properties(bench_accuracy_smoke bench_speed_smoke bench_coverage_smoke
+  # 1 record per grid point (81 records): the bench runs (its numbers: bench/RESULTS.md).
+  add_test(NAME bench_false_alarms_smoke COMMAND bench_false_alarms --reps 1)
+  set_tests_properties(bench_accuracy_smoke bench_speed_smoke bench_coverage_smoke bench_false_alarms_smoke
                        PROPERTIES LABELS bench TIMEOUT 300)
   if(TARGET csv_bench)
     add_test(NAME csv_bench_smoke COMMAND csv_bench --benchmark_min_time=0.01)

@@ -658,6 +658,10 @@ constexpr double kMinVarianceRatio = 1e-6;
 // for the refit there (with one line in the half-power band, on about half the records of
 // bench/coverage.cpp's white control): this keeps those unweighted.
 constexpr double kMinLikelihoodRatio = 10.0;
+// Residuals below 1 ppm of |H| are the fit's rounding (1e-13 relative on noise-free tables:
+// tests/pipeline/identify_frf_test.cpp NoiseFreeEveryModel), which grows with |H| too; no
+// measured FRF is that clean (a coherence of 1 - 1e-12), so no refit below it.
+constexpr double kMinRelativeNoise = 1e-6;
 
 // The data as fit_frf sees them (|H| for magnitude-only fits, conjugated when fitted so) and the
 // model of `fit` there, lines with f > 0 only.
@@ -726,7 +730,7 @@ Expected<FrfFitResult> refit_for_growing_noise(std::span<const double> frequency
   for (int pass = 0; pass < kReweightPasses; ++pass) {
     const LinesAndModel lm = lines_and_model(frequency_hz, response, fit);
     const std::optional<FrfNoiseModel> next = variance_function(lm);
-    if (!next) break;
+    if (!next || !(next->relative_variance > kMinRelativeNoise * kMinRelativeNoise)) break;
     noise = next;
     std::vector<double> sigma(frequency_hz.size(), 0.0);
     const std::vector<Complex> model = evaluate_frf_fit(fit, frequency_hz);

@@ -139,8 +139,9 @@ struct FrfFitResult {
 /// most noise). `options` are the first fit's (model, conjugate, residual terms, real gain).
 /// weighted_cost is on the scale of sigma's geometric mean 1, so that BIC compares it with an
 /// unweighted fit's; noise_model holds a, b and 2 ln LR = m ln(first cost / weighted cost), the
-/// Gaussian likelihood ratio of the two noise models. Errors: kNotIdentifiable when no weighted
-/// fit converged with a covariance, or 2 ln LR <= 10 (Kass & Raftery 1995's "very strong"
+/// Gaussian likelihood ratio of the two noise models. Errors: kNotIdentifiable when the
+/// residuals are under 1 ppm of |H| (rounding, not noise), no weighted fit converged with a
+/// covariance, or 2 ln LR <= 10 (Kass & Raftery 1995's "very strong"
 /// evidence not reached: `first`, unweighted, stays).
 [[nodiscard]] Expected<FrfFitResult> refit_for_growing_noise(
     std::span<const double> frequency_hz, std::span<const std::complex<double>> response,
