@@ -1,8 +1,10 @@
 # The library's sources, by stage (docs/ARCHITECTURE.md): core types, io (loaders), dsp,
 # model, estimators, fit, pipeline (classification, routes, batch), output (JSON, text, SVG),
 # capi. Listed, not globbed: a new file is a decision the build file records.
-# Loaders' libraries (issue 23): libsndfile for sound files (Debian libsndfile1-dev).
+# Loaders' libraries (issue 23): libsndfile for sound files (Debian libsndfile1-dev), libmatio
+# for MATLAB MAT-files (Debian libmatio-dev; v7.3 through its HDF5 backend).
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET GLOBAL sndfile)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)
 
 set(SDOFID_SOURCES
   src/capi/c_api.cpp
@@ -31,6 +33,8 @@ set(SDOFID_SOURCES
   src/io/gaps.cpp
   src/io/loaders.cpp
   src/io/lvm.cpp
+  src/io/mat.cpp
+  src/io/mat_read.cpp
   src/io/sound.cpp
   src/io/uff.cpp
   src/model/crlb.cpp
@@ -98,6 +102,7 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/io/frf_quantity.hpp
   sdofid/io/gaps.hpp
   sdofid/io/lvm.hpp
+  sdofid/io/mat.hpp
   sdofid/io/sound.hpp
   sdofid/io/uff.hpp
   sdofid/model/crlb.hpp
@@ -151,7 +156,7 @@ target_include_directories(sdofid_objects
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Ceres, FFTW, Eigen and nlohmann_json are private: the public headers use none of them.
 target_link_libraries(sdofid_objects PRIVATE Ceres::ceres Eigen3::Eigen PkgConfig::FFTW3
-                      PkgConfig::SNDFILE nlohmann_json::nlohmann_json Threads::Threads)
+                      PkgConfig::SNDFILE PkgConfig::MATIO nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_features(sdofid_objects PUBLIC cxx_std_23)
 target_compile_definitions(sdofid_objects PRIVATE SDOFID_BUILDING
                            SDOFID_VERSION_STRING="${PROJECT_VERSION}")
@@ -171,7 +176,7 @@ foreach(lib sdofid sdofid_shared)
   target_include_directories(${lib} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_features(${lib} PUBLIC cxx_std_23)
-  target_link_libraries(${lib} PRIVATE Ceres::ceres PkgConfig::FFTW3 PkgConfig::SNDFILE
+  target_link_libraries(${lib} PRIVATE Ceres::ceres PkgConfig::FFTW3 PkgConfig::SNDFILE PkgConfig::MATIO
                         Threads::Threads)
   set_target_properties(${lib} PROPERTIES OUTPUT_NAME sdofid)
 endforeach()

@@ -16,6 +16,8 @@ foreach(test_source ${SDOFID_TESTS})
   target_compile_definitions(${test_name} PRIVATE ${SDOFID_TEST_DEFINES})
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 endforeach()
+# The MAT loader's tests write their files with libmatio itself (tests/io/mat_writer.hpp).
+target_link_libraries(mat_test PRIVATE PkgConfig::MATIO)
 
 # The shared scorer over every case: f_n and zeta within tolerance, bad input refused.
 find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)

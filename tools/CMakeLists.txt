@@ -34,8 +34,9 @@ if(_static_ok)
       set(_static_ok OFF)
     endif()
   endforeach()
-  # Shipped only as shared libraries: METIS (for CHOLMOD), libunwind (for glog) and libsndfile
-  # (the sound loader; linked below through its pkg-config target).
+  # Shipped only as shared libraries: METIS (for CHOLMOD), libunwind (for glog), libsndfile
+  # (the sound loader) and libmatio (the MAT loader; both linked below through their pkg-config
+  # targets).
   find_library(SDOFID_METIS_SO NAMES metis libmetis.so.5)
   find_library(SDOFID_UNWIND_SO NAMES unwind)
   if(NOT SDOFID_METIS_SO OR NOT SDOFID_UNWIND_SO)
@@ -49,7 +50,7 @@ if(_static_ok)
   target_include_directories(sdof-id PRIVATE ${PROJECT_SOURCE_DIR}/lib/include)
   target_link_libraries(sdof-id PRIVATE CLI11::CLI11 $<TARGET_FILE:sdofid>
                         -Wl,--start-group ${_archives} -Wl,--end-group
-                        ${SDOFID_METIS_SO} ${SDOFID_UNWIND_SO} PkgConfig::SNDFILE
+                        ${SDOFID_METIS_SO} ${SDOFID_UNWIND_SO} PkgConfig::SNDFILE PkgConfig::MATIO
                         Threads::Threads m)
   target_link_options(sdof-id PRIVATE -static-libstdc++)
 else()

@@ -137,6 +137,8 @@ void add_record_options(CLI::App& app, Args& a) {
   app.add_option("--output", a.fo.output, "sweep: the output column (default: the next one)");
   app.add_option("--block", a.block, "UFF: the 1-based dataset-58 block")
       ->check(CLI::PositiveNumber);
+  app.add_option("--variable", a.fo.variable,
+                 "MAT-files: the variable, struct or struct.field to read (default: by name and shape)");
   app.add_option("--window", a.window, "time records: analyse only START:END s of the record");
   app.add_option("--hit", a.hit,
                  "records with several decays (hits): identify only the 1-based hit N "

@@ -16,6 +16,7 @@
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
 #include "sdofid/io/lvm.hpp"
+#include "sdofid/io/mat.hpp"
 #include "sdofid/io/uff.hpp"
 #include "sdofid/output/plot.hpp"
 #include "sdofid/output/report.hpp"
@@ -235,6 +236,18 @@ void lvm_one(Bytes data) {
   require(!lvm->describe().empty(), "LvmRecord::describe: empty");
 }
 
+void mat_one(Bytes data) {
+  const std::string path = temp_path(".mat");
+  write_file(path, as_text(data));
+  const auto mat = read_mat(path);
+  if (!mat) {
+    check_error(mat.error(), "read_mat");
+    return;
+  }
+  check_time_record(mat->record);
+  require(!mat->describe().empty(), "MatRecord::describe: empty");
+}
+
 void api_one(Bytes data) {
   const ApiInput in = decode_api_input(data);
   const auto& a = in.arrays;
@@ -300,10 +313,11 @@ void plot_one(Bytes data) {
 }
 
 std::span<const Harness> harnesses() {
-  static constexpr std::array<Harness, 7> kAll{{{"csv", &csv_one},
+  static constexpr std::array<Harness, 8> kAll{{{"csv", &csv_one},
                                                 {"frf", &frf_one},
                                                 {"uff", &uff_one},
                                                 {"lvm", &lvm_one},
+                                                {"mat", &mat_one},
                                                 {"api", &api_one},
                                                 {"file", &file_one},
                                                 {"plot", &plot_one}}};

@@ -33,13 +33,16 @@ void api_one(Bytes data);
 void file_one(Bytes data);
 /// parse_lvm on the bytes (LabVIEW measurement text); a record it returns must be valid.
 void lvm_one(Bytes data);
+/// read_mat on the bytes written to a temporary .mat file (libmatio, then the selection); a
+/// record it returns must be valid.
+void mat_one(Bytes data);
 /// identify_file with curves kept, then what the CLI draws and writes from the result:
 /// load_plot_extras, plot_svg, format_report, to_json (decode_file_input).
 void plot_one(Bytes data);
 
 /// A harness by name, as the fuzz targets and the regression directories are named.
 struct Harness {
-  std::string_view name;  ///< "csv", "frf", "uff", "lvm", "api", "file", "plot"
+  std::string_view name;  ///< "csv", "frf", "uff", "lvm", "mat", "api", "file", "plot"
   void (*run)(Bytes);
 };
 [[nodiscard]] std::span<const Harness> harnesses();

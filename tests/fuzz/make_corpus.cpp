@@ -3,7 +3,7 @@
 // writes OUT_DIR/<harness>/<name> for every harness of harness.hpp from the sample records,
 // the shared test records (when the directory exists) and variants of them in the dialects
 // the loaders accept (decimal comma, tab, blanks, CRLF, BOM, comments, units; UFF 58 and 58b,
-// single and double precision, even and uneven spacing). Records are cut to a few hundred
+// single and double precision, even and uneven spacing; LabVIEW .lvm layouts; MAT-files v5 and v7.3). Records are cut to a few hundred
 // lines: short inputs make many executions a second. The output is deterministic.
 #include <unistd.h>
 
@@ -19,6 +19,7 @@
 
 #include "fuzz/harness.hpp"
 #include "io/lvm_writer.hpp"
+#include "io/mat_writer.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/uff.hpp"
 
@@ -272,6 +273,30 @@ void lvm_seeds(Writer& w, const fs::path& samples) {
   }
 }
 
+// MAT seeds (written with libmatio): a time vector and a signal, a rate and a row vector, a
+// struct of them, a two-channel matrix; v5 (compressed) and v7.3 (HDF5).
+void mat_seeds(Writer& w, const fs::path& samples, const fs::path& tmp) {
+  using namespace sdofid::test;
+  const std::vector<double> t = column(samples / "decay_light.csv", 0, kSeedLines);
+  const std::vector<double> x = column(samples / "decay_light.csv", 1, kSeedLines);
+  if (t.size() < 2 || x.size() != t.size()) return;
+  std::vector<double> two(x);
+  for (double v : x) two.push_back(-v);
+  const std::pair<const char*, std::vector<MatVar>> files[] = {
+      {"t_acc", {column_var("t", t), column_var("acc", x)}},
+      {"fs_row", {scalar_var("fs", 1.0 / (t[1] - t[0])), row_var("x", x)}},
+      {"struct", {struct_var("run", {column_var("time", t), column_var("vel", x)}),
+                  MatVar{"note", 0, 0, {}, MAT_C_CHAR, "seed"}}},
+      {"matrix_dt", {scalar_var("dt", t[1] - t[0]), MatVar{"Y", x.size(), 2, two}}}};
+  for (const auto& [name, vars] : files) {
+    for (const mat_ft version : {MAT_FT_MAT5, MAT_FT_MAT73}) {
+      const fs::path p = tmp / "seed.mat";
+      if (!write_mat(p, vars, version)) continue;
+      w.put("mat", std::string(name) + (version == MAT_FT_MAT73 ? "_v73" : "_v5") + ".mat", read_all(p));
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -292,6 +317,7 @@ int main(int argc, char** argv) {
   uff_seeds(w, samples, tmp);
   api_seeds(w, samples);
   lvm_seeds(w, samples);
+  mat_seeds(w, samples, tmp);
   fs::remove_all(tmp);
   std::printf("%zu seed files written under %s\n", w.count(), out.string().c_str());
   return 0;

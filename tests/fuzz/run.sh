@@ -14,7 +14,7 @@ build="${1:?usage: run.sh BUILD_DIR SECONDS [HARNESS...]}"
 seconds="${2:?usage: run.sh BUILD_DIR SECONDS [HARNESS...]}"
 shift 2
 harnesses=("$@")
-[ ${#harnesses[@]} -eq 0 ] && harnesses=(csv frf uff lvm api file plot)
+[ ${#harnesses[@]} -eq 0 ] && harnesses=(csv frf uff lvm mat api file plot)
 
 # An input that runs longer than this (seconds) is a finding: a hang. Free-decay fits of a
 # few thousand samples take well under a second in this build.

@@ -25,6 +25,7 @@
 #include "sdofid/io/frf_quantity.hpp"
 #include "sdofid/io/gaps.hpp"
 #include "sdofid/io/lvm.hpp"
+#include "sdofid/io/mat.hpp"
 #include "sdofid/io/sound.hpp"
 #include "sdofid/io/uff.hpp"
 #include "sdofid/model/crlb.hpp"

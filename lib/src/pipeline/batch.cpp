@@ -191,9 +191,11 @@ std::vector<BatchItem> identify_batch(std::span<const std::filesystem::path> pat
 namespace {
 // load_time_record with its gaps repaired as identify_file repairs them (a sound, LabVIEW or
 // MATLAB file as its loader reads it, io/loaders.hpp).
-Expected<TimeRecord> load_gap_free(const std::filesystem::path& path, const TimeRecordOptions& to) {
+Expected<TimeRecord> load_gap_free(const std::filesystem::path& path, const FileOptions& o) {
+  TimeRecordOptions to;
+  to.sample_rate_hz = o.sample_rate_hz;
   Expected<TimeRecord> rec = make_error(ErrorCode::kInternal, "");
-  if (auto loaded = detail::read_with_loader(path, detail::LoaderOptions{})) {
+  if (auto loaded = detail::read_with_loader(path, {o.variable, o.sample_rate_hz})) {
     if (!*loaded) return std::unexpected(loaded->error());
     rec = std::move((*loaded)->record);
   } else {
@@ -210,8 +212,6 @@ PlotExtras load_plot_extras(const std::filesystem::path& path, const FileOptions
   PlotExtras ex;
   try {
     const bool uff = detail::is_uff_file(path);
-    TimeRecordOptions to;
-    to.sample_rate_hz = o.sample_rate_hz;
     if (id.kind == "frf") {
       if (uff) {
         auto fn = uff_block(path, o);
@@ -230,7 +230,7 @@ PlotExtras load_plot_extras(const std::filesystem::path& path, const FileOptions
         if (!fn) return ex;
         rec = to_time_record(*fn, path.string());
       } else {
-        rec = load_gap_free(path, to);
+        rec = load_gap_free(path, o);
         if (!rec) return ex;
         auto c = select_channel(*rec, o.column.empty() ? channel_spec(id.channel) : o.column);
         if (!c) return ex;
@@ -242,7 +242,7 @@ PlotExtras load_plot_extras(const std::filesystem::path& path, const FileOptions
     } else if (id.kind == "sweep" && !uff) {
       const auto arrow = id.channel.find(" -> ");
       if (arrow == std::string::npos) return ex;
-      auto rec = load_gap_free(path, to);
+      auto rec = load_gap_free(path, o);
       if (!rec) return ex;
       auto in = select_channel(*rec, channel_spec(id.channel.substr(0, arrow)));
       auto out = select_channel(*rec, channel_spec(id.channel.substr(arrow + 4)));
@@ -273,7 +273,7 @@ Expected<std::vector<std::filesystem::path>> list_records(const std::filesystem:
       out.push_back(it->path());
   }
   if (out.empty())
-    return make_error(ErrorCode::kIo, "the directory holds no record (*.csv, *.uff, *.unv, *.wav, *.flac, *.lvm, ...)",
+    return make_error(ErrorCode::kIo, "the directory holds no record (*.csv, *.uff, *.unv, *.wav, *.flac, *.lvm, *.mat, ...)",
                       dir.string());
   std::sort(out.begin(), out.end());
   return out;

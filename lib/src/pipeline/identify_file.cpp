@@ -276,7 +276,7 @@ Expected<Identification> identify_file(const std::filesystem::path& path, const 
     return make_error(ErrorCode::kIo, "is a directory, not a record", path.string());
   }
   if (detail::is_uff_file(path)) return from_uff(path, o);
-  if (auto loaded = detail::read_with_loader(path, detail::LoaderOptions{})) {
+  if (auto loaded = detail::read_with_loader(path, {o.variable, o.sample_rate_hz})) {
     if (!*loaded) return std::unexpected(loaded->error());
     return from_loaded(**loaded, o);
   }

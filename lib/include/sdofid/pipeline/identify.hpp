@@ -280,6 +280,9 @@ struct FileOptions {
   std::optional<double> sample_rate_hz;  ///< for time records without a time column
   bool frf = false;        ///< identify in the frequency domain (FRF tables, sweeps -> FRF)
   std::optional<std::size_t> block;      ///< UFF: 1-based dataset-58 block
+  /// MATLAB MAT-files: the variable (or struct, or struct.field) to read (`--variable`; see
+  /// MatOptions::variable); empty: chosen by name and shape.
+  std::string variable;
   IdentifyOptions identify;
 };
 
