@@ -18,6 +18,11 @@ target_link_libraries(bench_accuracy PRIVATE sdofid Threads::Threads)
 add_executable(bench_coverage coverage.cpp)
 target_link_libraries(bench_coverage PRIVATE sdofid)
 
+# The impact route and the joint fit of several responses against the CRLB, and the FRF shape
+# chosen by BIC (issue 21, "How it is checked").
+add_executable(bench_routes routes.cpp)
+target_link_libraries(bench_routes PRIVATE sdofid Threads::Threads)
+
 # Speed and memory of `sdof-id FILE --json` against pandas.read_csv, and the library's stages.
 add_executable(bench_speed speed.cpp)
 target_link_libraries(bench_speed PRIVATE sdofid nlohmann_json::nlohmann_json)
@@ -37,7 +42,8 @@ if(SDOFID_BUILD_TESTS)
                    --markdown ${smoke_dir}/speed.md --svg-dir ${smoke_dir})
   # 5 records per configuration: the bench runs (its numbers: bench/RESULTS.md, 200 per row).
   add_test(NAME bench_coverage_smoke COMMAND bench_coverage --reps 5)
-  set_tests_properties(bench_accuracy_smoke bench_speed_smoke bench_coverage_smoke
+  add_test(NAME bench_routes_smoke COMMAND bench_routes --reps 1 --threads 1)
+  set_tests_properties(bench_accuracy_smoke bench_speed_smoke bench_coverage_smoke bench_routes_smoke
                        PROPERTIES LABELS bench TIMEOUT 300)
   if(TARGET csv_bench)
     add_test(NAME csv_bench_smoke COMMAND csv_bench --benchmark_min_time=0.01)

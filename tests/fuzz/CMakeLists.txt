@@ -8,14 +8,14 @@ target_include_directories(sdofid_fuzz_harness PUBLIC ${PROJECT_SOURCE_DIR}/test
 target_link_libraries(sdofid_fuzz_harness PUBLIC sdofid PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(sdofid-fuzz-corpus make_corpus.cpp)
-target_link_libraries(sdofid-fuzz-corpus PRIVATE sdofid_fuzz_harness)
+target_link_libraries(sdofid-fuzz-corpus PRIVATE sdofid_fuzz_harness PkgConfig::SNDFILE)
 
 # Runs files through one harness without libFuzzer and prints each one's time (replay.cpp).
 add_executable(sdofid-fuzz-replay replay.cpp)
 target_link_libraries(sdofid-fuzz-replay PRIVATE sdofid_fuzz_harness)
 
 if(SDOFID_FUZZ)
-  set(SDOFID_FUZZ_HARNESSES csv frf uff api file plot)
+  set(SDOFID_FUZZ_HARNESSES csv frf uff api file plot sound)
   foreach(name ${SDOFID_FUZZ_HARNESSES})
     add_executable(fuzz_${name} fuzz_main.cpp)
     target_compile_definitions(fuzz_${name} PRIVATE SDOFID_FUZZ_HARNESS=${name}_one)

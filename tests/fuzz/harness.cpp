@@ -15,6 +15,7 @@
 #include "fuzz/invariants.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
+#include "sdofid/io/sound.hpp"
 #include "sdofid/io/uff.hpp"
 #include "sdofid/output/plot.hpp"
 #include "sdofid/output/report.hpp"
@@ -287,13 +288,27 @@ void plot_one(Bytes data) {
   check_json(to_json(*id));
 }
 
+void sound_one(Bytes data) {
+  const std::string path = temp_path(".wav");
+  write_file(path, as_text(data));
+  const auto sound = read_sound(path);
+  if (!sound) {
+    check_error(sound.error(), "read_sound");
+    return;
+  }
+  check_time_record(sound->record);
+  require(sound->pcm_bits == 0 || sound->full_scale_counts > 0, "read_sound: PCM without a scale");
+  require(!sound->describe().empty(), "read_sound: empty description");
+}
+
 std::span<const Harness> harnesses() {
-  static constexpr std::array<Harness, 6> kAll{{{"csv", &csv_one},
+  static constexpr std::array<Harness, 7> kAll{{{"csv", &csv_one},
                                                 {"frf", &frf_one},
                                                 {"uff", &uff_one},
                                                 {"api", &api_one},
                                                 {"file", &file_one},
-                                                {"plot", &plot_one}}};
+                                                {"plot", &plot_one},
+                                                {"sound", &sound_one}}};
   return kAll;
 }
 

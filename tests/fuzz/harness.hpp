@@ -35,9 +35,14 @@ void file_one(Bytes data);
 /// load_plot_extras, plot_svg, format_report, to_json (decode_file_input).
 void plot_one(Bytes data);
 
+/// read_sound on the bytes written to a temporary .wav file (libsndfile finds the container from
+/// the header: WAV, AIFF, FLAC, Ogg, ... all reach it), then the record's invariants and its
+/// describe() text.
+void sound_one(Bytes data);
+
 /// A harness by name, as the fuzz targets and the regression directories are named.
 struct Harness {
-  std::string_view name;  ///< "csv", "frf", "uff", "api", "file", "plot"
+  std::string_view name;  ///< "csv", "frf", "uff", "api", "file", "plot", "sound"
   void (*run)(Bytes);
 };
 [[nodiscard]] std::span<const Harness> harnesses();

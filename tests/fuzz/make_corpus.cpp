@@ -5,14 +5,17 @@
 // the loaders accept (decimal comma, tab, blanks, CRLF, BOM, comments, units; UFF 58 and 58b,
 // single and double precision, even and uneven spacing). Records are cut to a few hundred
 // lines: short inputs make many executions a second. The output is deterministic.
+#include <sndfile.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -250,6 +253,45 @@ void time_record_seeds(Writer& w, const fs::path& samples, const fs::path& share
 
 }  // namespace
 
+// A sound file as libsndfile writes it: a 40 Hz decay (zeta 0.02) of `frames` frames at 8 kHz in
+// every channel (the second at half the amplitude), in `format`; empty when it cannot be written.
+std::string sound_bytes(const fs::path& tmp, const std::string& name, int format, int channels) {
+  constexpr int kRate = 8000;
+  constexpr sf_count_t kFrames = 400;
+  SF_INFO info{};
+  info.samplerate = kRate;
+  info.channels = channels;
+  info.format = format;
+  const fs::path path = tmp / name;
+  SNDFILE* f = sf_open(path.c_str(), SFM_WRITE, &info);
+  if (f == nullptr) return {};
+  sf_command(f, SFC_SET_ADD_PEAK_CHUNK, nullptr, SF_FALSE);  // its time stamp: not deterministic
+  std::vector<double> frames(static_cast<std::size_t>(kFrames * channels));
+  for (sf_count_t k = 0; k < kFrames; ++k) {
+    const double t = static_cast<double>(k) / kRate, w = 2 * std::numbers::pi * 40.0;
+    const double x = 0.8 * std::exp(-0.02 * w * t) * std::cos(w * t);
+    for (int c = 0; c < channels; ++c) frames[static_cast<std::size_t>(k * channels + c)] = x / (1 + c);
+  }
+  sf_writef_double(f, frames.data(), kFrames);
+  sf_close(f);
+  return read_all(path);
+}
+
+void sound_seeds(Writer& w, const fs::path& tmp) {
+  const struct {
+    const char* name;
+    int format, channels;
+  } kSounds[] = {{"pcm16_mono.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 1},
+                 {"float_stereo.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 2},
+                 {"pcm_u8_mono.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_U8, 1},
+                 {"pcm16_mono.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 1},
+                 {"pcm24_stereo.aiff", SF_FORMAT_AIFF | SF_FORMAT_PCM_24, 2}};
+  for (const auto& s : kSounds) {
+    const std::string bytes = sound_bytes(tmp, s.name, s.format, s.channels);
+    if (!bytes.empty()) w.put("sound", s.name, bytes);
+  }
+}
+
 int main(int argc, char** argv) {
   if (argc != 4) {
     std::fprintf(stderr, "usage: %s SAMPLE_RECORDS_DIR SHARED_CASES_DIR OUT_DIR\n", argv[0]);
@@ -267,6 +309,7 @@ int main(int argc, char** argv) {
   frf_seeds(w, samples);
   uff_seeds(w, samples, tmp);
   api_seeds(w, samples);
+  sound_seeds(w, tmp);
   fs::remove_all(tmp);
   std::printf("%zu seed files written under %s\n", w.count(), out.string().c_str());
   return 0;

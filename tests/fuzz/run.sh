@@ -14,7 +14,7 @@ build="${1:?usage: run.sh BUILD_DIR SECONDS [HARNESS...]}"
 seconds="${2:?usage: run.sh BUILD_DIR SECONDS [HARNESS...]}"
 shift 2
 harnesses=("$@")
-[ ${#harnesses[@]} -eq 0 ] && harnesses=(csv frf uff api file plot)
+[ ${#harnesses[@]} -eq 0 ] && harnesses=(csv frf uff api file plot sound)
 
 # An input that runs longer than this (seconds) is a finding: a hang. Free-decay fits of a
 # few thousand samples take well under a second in this build.
@@ -27,6 +27,7 @@ dict_for() {
   case "$1" in
     csv|frf|file|plot) echo "-dict=$here/dict/csv.dict" ;;
     uff) echo "-dict=$here/dict/uff.dict" ;;
+    sound) echo "-dict=$here/dict/sound.dict" ;;
     *) echo "" ;;
   esac
 }
