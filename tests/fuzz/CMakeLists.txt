@@ -15,7 +15,7 @@ add_executable(sdofid-fuzz-replay replay.cpp)
 target_link_libraries(sdofid-fuzz-replay PRIVATE sdofid_fuzz_harness)
 
 if(SDOFID_FUZZ)
-  set(SDOFID_FUZZ_HARNESSES csv frf uff api file plot sound)
+  set(SDOFID_FUZZ_HARNESSES csv frf uff lvm api file plot sound)
   foreach(name ${SDOFID_FUZZ_HARNESSES})
     add_executable(fuzz_${name} fuzz_main.cpp)
     target_compile_definitions(fuzz_${name} PRIVATE SDOFID_FUZZ_HARNESS=${name}_one)

@@ -15,6 +15,7 @@
 #include "fuzz/invariants.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/frf.hpp"
+#include "sdofid/io/lvm.hpp"
 #include "sdofid/io/sound.hpp"
 #include "sdofid/io/uff.hpp"
 #include "sdofid/output/plot.hpp"
@@ -224,6 +225,17 @@ void uff_one(Bytes data) {
   }
 }
 
+void lvm_one(Bytes data) {
+  const auto lvm = parse_lvm(as_text(data), "fuzz.lvm");
+  if (!lvm) {
+    check_error(lvm.error(), "parse_lvm");
+    return;
+  }
+  check_time_record(lvm->record);
+  require(lvm->segments >= 1, "parse_lvm: no segment without an error");
+  require(!lvm->describe().empty(), "LvmRecord::describe: empty");
+}
+
 void api_one(Bytes data) {
   const ApiInput in = decode_api_input(data);
   const auto& a = in.arrays;
@@ -302,9 +314,10 @@ void sound_one(Bytes data) {
 }
 
 std::span<const Harness> harnesses() {
-  static constexpr std::array<Harness, 7> kAll{{{"csv", &csv_one},
+  static constexpr std::array<Harness, 8> kAll{{{"csv", &csv_one},
                                                 {"frf", &frf_one},
                                                 {"uff", &uff_one},
+                                                {"lvm", &lvm_one},
                                                 {"api", &api_one},
                                                 {"file", &file_one},
                                                 {"plot", &plot_one},
