@@ -22,6 +22,11 @@ target_link_libraries(bench_coverage PRIVATE sdofid)
 add_executable(bench_false_alarms false_alarms.cpp)
 target_link_libraries(bench_false_alarms PRIVATE sdofid)
 
+# The impact route and the joint fit of several responses against the CRLB, and the FRF shape
+# chosen by BIC (issue 21, "How it is checked").
+add_executable(bench_routes routes.cpp)
+target_link_libraries(bench_routes PRIVATE sdofid Threads::Threads)
+
 # Speed and memory of `sdof-id FILE --json` against pandas.read_csv, and the library's stages.
 add_executable(bench_speed speed.cpp)
 target_link_libraries(bench_speed PRIVATE sdofid nlohmann_json::nlohmann_json)
@@ -43,7 +48,9 @@ if(SDOFID_BUILD_TESTS)
   add_test(NAME bench_coverage_smoke COMMAND bench_coverage --reps 5)
   # 1 record per grid point (81 records): the bench runs (its numbers: bench/RESULTS.md).
   add_test(NAME bench_false_alarms_smoke COMMAND bench_false_alarms --reps 1)
-  set_tests_properties(bench_accuracy_smoke bench_speed_smoke bench_coverage_smoke bench_false_alarms_smoke
+  add_test(NAME bench_routes_smoke COMMAND bench_routes --reps 1 --threads 1)
+  set_tests_properties(bench_accuracy_smoke bench_speed_smoke bench_coverage_smoke
+                       bench_false_alarms_smoke bench_routes_smoke
                        PROPERTIES LABELS bench TIMEOUT 300)
   if(TARGET csv_bench)
     add_test(NAME csv_bench_smoke COMMAND csv_bench --benchmark_min_time=0.01)

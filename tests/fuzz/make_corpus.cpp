@@ -3,22 +3,26 @@
 // writes OUT_DIR/<harness>/<name> for every harness of harness.hpp from the sample records,
 // the shared test records (when the directory exists) and variants of them in the dialects
 // the loaders accept (decimal comma, tab, blanks, CRLF, BOM, comments, units; UFF 58 and 58b,
-// single and double precision, even and uneven spacing). Records are cut to a few hundred
+// single and double precision, even and uneven spacing; LabVIEW .lvm layouts; MAT-files v5 and v7.3). Records are cut to a few hundred
 // lines: short inputs make many executions a second. The output is deterministic.
+#include <sndfile.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "fuzz/harness.hpp"
 #include "io/lvm_writer.hpp"
+#include "io/mat_writer.hpp"
 #include "sdofid/io/csv.hpp"
 #include "sdofid/io/uff.hpp"
 
@@ -272,7 +276,70 @@ void lvm_seeds(Writer& w, const fs::path& samples) {
   }
 }
 
+// MAT seeds (written with libmatio): a time vector and a signal, a rate and a row vector, a
+// struct of them, a two-channel matrix; v5 (compressed) and v7.3 (HDF5).
+void mat_seeds(Writer& w, const fs::path& samples, const fs::path& tmp) {
+  using namespace sdofid::test;
+  const std::vector<double> t = column(samples / "decay_light.csv", 0, kSeedLines);
+  const std::vector<double> x = column(samples / "decay_light.csv", 1, kSeedLines);
+  if (t.size() < 2 || x.size() != t.size()) return;
+  std::vector<double> two(x);
+  for (double v : x) two.push_back(-v);
+  const std::pair<const char*, std::vector<MatVar>> files[] = {
+      {"t_acc", {column_var("t", t), column_var("acc", x)}},
+      {"fs_row", {scalar_var("fs", 1.0 / (t[1] - t[0])), row_var("x", x)}},
+      {"struct", {struct_var("run", {column_var("time", t), column_var("vel", x)}),
+                  MatVar{"note", 0, 0, {}, MAT_C_CHAR, "seed"}}},
+      {"matrix_dt", {scalar_var("dt", t[1] - t[0]), MatVar{"Y", x.size(), 2, two}}}};
+  for (const auto& [name, vars] : files) {
+    for (const mat_ft version : {MAT_FT_MAT5, MAT_FT_MAT73}) {
+      const fs::path p = tmp / "seed.mat";
+      if (!write_mat(p, vars, version)) continue;
+      w.put("mat", std::string(name) + (version == MAT_FT_MAT73 ? "_v73" : "_v5") + ".mat", read_all(p));
+    }
+  }
+}
+
 }  // namespace
+
+// A sound file as libsndfile writes it: a 40 Hz decay (zeta 0.02) of `frames` frames at 8 kHz in
+// every channel (the second at half the amplitude), in `format`; empty when it cannot be written.
+std::string sound_bytes(const fs::path& tmp, const std::string& name, int format, int channels) {
+  constexpr int kRate = 8000;
+  constexpr sf_count_t kFrames = 400;
+  SF_INFO info{};
+  info.samplerate = kRate;
+  info.channels = channels;
+  info.format = format;
+  const fs::path path = tmp / name;
+  SNDFILE* f = sf_open(path.c_str(), SFM_WRITE, &info);
+  if (f == nullptr) return {};
+  sf_command(f, SFC_SET_ADD_PEAK_CHUNK, nullptr, SF_FALSE);  // its time stamp: not deterministic
+  std::vector<double> frames(static_cast<std::size_t>(kFrames * channels));
+  for (sf_count_t k = 0; k < kFrames; ++k) {
+    const double t = static_cast<double>(k) / kRate, w = 2 * std::numbers::pi * 40.0;
+    const double x = 0.8 * std::exp(-0.02 * w * t) * std::cos(w * t);
+    for (int c = 0; c < channels; ++c) frames[static_cast<std::size_t>(k * channels + c)] = x / (1 + c);
+  }
+  sf_writef_double(f, frames.data(), kFrames);
+  sf_close(f);
+  return read_all(path);
+}
+
+void sound_seeds(Writer& w, const fs::path& tmp) {
+  const struct {
+    const char* name;
+    int format, channels;
+  } kSounds[] = {{"pcm16_mono.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 1},
+                 {"float_stereo.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 2},
+                 {"pcm_u8_mono.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_U8, 1},
+                 {"pcm16_mono.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 1},
+                 {"pcm24_stereo.aiff", SF_FORMAT_AIFF | SF_FORMAT_PCM_24, 2}};
+  for (const auto& s : kSounds) {
+    const std::string bytes = sound_bytes(tmp, s.name, s.format, s.channels);
+    if (!bytes.empty()) w.put("sound", s.name, bytes);
+  }
+}
 
 int main(int argc, char** argv) {
   if (argc != 4) {
@@ -292,6 +359,8 @@ int main(int argc, char** argv) {
   uff_seeds(w, samples, tmp);
   api_seeds(w, samples);
   lvm_seeds(w, samples);
+  mat_seeds(w, samples, tmp);
+  sound_seeds(w, tmp);
   fs::remove_all(tmp);
   std::printf("%zu seed files written under %s\n", w.count(), out.string().c_str());
   return 0;
