@@ -9,7 +9,8 @@
 //
 //   bench_false_alarms [--reps M] [--markdown FILE]
 //
-// M records per grid point (default 6): 3 f_n x 3 zeta x 3 SNR x M per route.
+// M records per grid point (default 6): 3 f_n x 3 zeta x 3 SNR x M per route (the sweeps: the
+// two larger zeta only).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -94,16 +95,20 @@ sdofid::FrfRecord frf(double fn, double zeta, double snr_db, std::uint64_t seed)
   return sdofid::simulate_frf(s);
 }
 
-// A linear sweep 0.3-3 f_n over 200 periods of f_n at fs = 25 f_n (5000 samples), output noise
-// 10^(-SNR / 20) of the peak response 1 / (2 zeta).
+// A linear sweep 0.5-2 f_n at fs = 25 f_n, at the largest rate the sweep route assumes
+// quasi-stationary: S_max = 54 f_n^2 zeta^2 Hz/min (ISO 7626-2, as Ewins 2000, "Modal Testing",
+// section 3.9 quotes it), but with at most kMaxSweepSamples samples (zeta 0.02: 2 x S_max; none
+// at zeta 0.002, which would take 10^7); output noise 10^(-SNR / 20) of the peak response.
+constexpr double kMaxSweepSamples = 50000;
 sdofid::TimeRecord sweep(double fn, double zeta, double snr_db, std::uint64_t seed) {
   sdofid::SweepSimulation s;
   s.natural_frequency_hz = fn;
   s.damping_ratio = zeta;
-  s.start_frequency_hz = 0.3 * fn;
-  s.end_frequency_hz = 3.0 * fn;
-  s.duration_s = 200.0 / fn;
+  s.start_frequency_hz = 0.5 * fn;
+  s.end_frequency_hz = 2.0 * fn;
+  const double rate_hz_per_s = 54.0 * fn * fn * zeta * zeta / 60.0;
   s.sample_rate_hz = 25.0 * fn;
+  s.duration_s = std::min(1.5 * fn / rate_hz_per_s, kMaxSweepSamples / s.sample_rate_hz);
   s.output_noise_std = std::pow(10.0, -snr_db / 20.0) / (2.0 * zeta);
   s.seed = seed;
   return sdofid::simulate_sweep(s);
@@ -157,7 +162,8 @@ int main(int argc, char** argv) {
         for (std::size_t k = 0; k < reps; ++k, ++seed) {
           tally(sdofid::identify_free_decay(decay(fn, zeta, snr, seed), 0, {}), cd);
           tally(sdofid::identify_frf(frf(fn, zeta, snr, seed), {}), cf);
-          tally(sdofid::identify_sweep(sweep(fn, zeta, snr, seed), 0, 1, false, {}), cs);
+          if (zeta >= 0.01)
+            tally(sdofid::identify_sweep(sweep(fn, zeta, snr, seed), 0, 1, false, {}), cs);
         }
         std::fprintf(stderr, "f_n %g zeta %g SNR %g dB\n", fn, zeta, snr);
       }
