@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "sdofid/pipeline/qualify.hpp"
+
 namespace sdofid::fuzz {
 namespace {
 
@@ -211,7 +213,7 @@ void check_result_modes(const Identification& id) {
 
 void check_identification(const Identification& id) {
   require(id.kind == "free_decay" || id.kind == "frf" || id.kind == "sweep" ||
-              id.kind == "impact",
+              id.kind == "impact" || id.kind == "ambient",
           "identification: kind '" + id.kind + "'");
   const Estimate& r = id.recommended;
   require(std::isfinite(r.natural_frequency_hz) && r.natural_frequency_hz > 0.0,
@@ -226,8 +228,10 @@ void check_identification(const Identification& id) {
           "and no warning");
   for (const Estimate& e : id.estimates) check_estimate(e, "estimate " + e.method);
   check_fit_quality(id.fit);
-  require(id.status == Status::kOk || !id.warnings.empty(),
-          "identification: suspect without a warning");
+  // A suspect result says why through its typed reasons (their text: suspicion_text, at the
+  // edges), with or without a warning of the route.
+  for (const Suspicion q : id.suspicions)
+    require(!suspicion_text(q).empty(), "identification: a suspicion without its text");
   require((id.status == Status::kSuspect) == !id.suspicions.empty(),
           "identification: the status and its reasons (suspicions) disagree");
   require(id.samples_used <= id.samples, "identification: more samples used than the record has");
