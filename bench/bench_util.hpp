@@ -30,6 +30,17 @@ std::string fmt(const char* format, Args... args) {
   return out;
 }
 
+/// A share k / n in % with its Wilson score 95 % interval, "96.0 % (92.3-98.0)"; "-" for n = 0.
+inline std::string wilson_share(std::size_t k, std::size_t n) {
+  if (n == 0) return "-";
+  constexpr double z = 1.959963984540054;  // the normal distribution's 97.5 % quantile
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn;
+  const double d = 1 + z * z / nn;
+  const double c = (p + z * z / (2.0 * nn)) / d;
+  const double h = z * std::sqrt(p * (1 - p) / nn + z * z / (4.0 * nn * nn)) / d;
+  return fmt("%.1f %% (%.1f-%.1f)", 100 * p, 100 * std::max(0.0, c - h), 100 * std::min(1.0, c + h));
+}
+
 /// A number for a table: "-" when not finite, else printf with `format`.
 inline std::string cell(double v, const char* format = "%.3g") {
   return std::isfinite(v) ? fmt(format, v) : std::string("-");

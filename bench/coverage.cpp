@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.hpp"
 #include "sdofid/model/simulate.hpp"
 #include "sdofid/pipeline/identify.hpp"
 
@@ -60,18 +61,7 @@ double rms(const std::vector<double>& v) {
   return v.empty() ? NAN : std::sqrt(s / static_cast<double>(v.size()));
 }
 
-// Wilson score interval of a share k / n at 95 %.
-std::string share(std::size_t k, std::size_t n) {
-  if (n == 0) return "-";
-  const double p = static_cast<double>(k) / static_cast<double>(n), z = kZ95;
-  const double d = 1 + z * z / static_cast<double>(n);
-  const double c = (p + z * z / (2.0 * static_cast<double>(n))) / d;
-  const double h = z * std::sqrt(p * (1 - p) / static_cast<double>(n) +
-                                 z * z / (4.0 * static_cast<double>(n * n))) / d;
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.1f %% (%.1f-%.1f)", 100 * p, 100 * (c - h), 100 * (c + h));
-  return buf;
-}
+std::string share(std::size_t k, std::size_t n) { return sdofid_bench::wilson_share(k, n); }
 
 std::string row(const std::string& config, const Tally& t) {
   const std::size_t ok = t.n - t.failed;

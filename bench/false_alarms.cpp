@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.hpp"
 #include "sdofid/model/simulate.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/pipeline/qualify.hpp"
@@ -114,17 +115,7 @@ sdofid::TimeRecord sweep(double fn, double zeta, double snr_db, std::uint64_t se
   return sdofid::simulate_sweep(s);
 }
 
-std::string share(std::size_t k, std::size_t n) {
-  if (n == 0) return "-";
-  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z = kZ95;
-  const double d = 1 + z * z / nn;
-  const double c = (p + z * z / (2.0 * nn)) / d;
-  const double h = z * std::sqrt(p * (1 - p) / nn + z * z / (4.0 * nn * nn)) / d;
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.1f %% (%.1f-%.1f)", 100 * p, 100 * std::max(0.0, c - h),
-                100 * std::min(1.0, c + h));
-  return buf;
-}
+std::string share(std::size_t k, std::size_t n) { return sdofid_bench::wilson_share(k, n); }
 
 std::string table(const std::string& route, const Counts& c) {
   std::vector<std::pair<std::string, std::size_t>> rows(c.reasons.begin(), c.reasons.end());
