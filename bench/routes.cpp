@@ -40,6 +40,7 @@ namespace {
 
 using sdofid_bench::cell;
 using sdofid_bench::fmt;
+constexpr auto share = sdofid_bench::wilson_share;  // k / n with its Wilson 95 % interval
 
 constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % normal quantile
 
@@ -78,15 +79,6 @@ struct Tally {
   }
   [[nodiscard]] double ok() const { return static_cast<double>(n - failed); }
 };
-
-// Wilson score interval of a share k / n at 95 %.
-std::string share(std::size_t k, std::size_t n) {
-  if (n == 0) return "-";
-  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = kZ95 * kZ95;
-  const double d = 1 + z2 / nn, c = (p + z2 / (2 * nn)) / d;
-  const double h = kZ95 * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn)) / d;
-  return fmt("%.1f %% (%.1f-%.1f)", 100 * p, 100 * (c - h), 100 * (c + h));
-}
 
 std::vector<std::string> error_cells(const Tally& s, const Truth& t) {
   const double m = s.ok();
