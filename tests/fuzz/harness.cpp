@@ -7,6 +7,7 @@
 #include <bit>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -158,7 +159,11 @@ std::uint8_t byte_at(Bytes data, std::size_t i) { return i < data.size() ? data[
 
 std::string temp_path(std::string_view extension) {
   const auto dir = std::filesystem::temp_directory_path();
-  return (dir / ("sdofid-fuzz-" + std::to_string(::getpid()) + std::string(extension))).string();
+  // The process id, zero-padded: one file per fuzzing process, and a path of the same length
+  // in every run (messages quote it: a seeded run then takes the same paths through the code).
+  char pid[16];
+  std::snprintf(pid, sizeof pid, "%010ld", static_cast<long>(::getpid()));
+  return (dir / ("sdofid-fuzz-" + std::string(pid) + std::string(extension))).string();
 }
 
 void csv_one(Bytes data) {
