@@ -23,7 +23,9 @@ set(SDOFID_SOURCES
   src/fit/ceres_support.cpp
   src/fit/decay_fit.cpp
   src/fit/frf_fit.cpp
+  src/fit/frf_support.cpp
   src/fit/joint_decay_fit.cpp
+  src/fit/joint_frf_fit.cpp
   src/fit/psd_fit.cpp
   src/fit/sweep.cpp
   src/io/csv.cpp
@@ -42,6 +44,7 @@ set(SDOFID_SOURCES
   src/model/simulate.cpp
   src/output/plot.cpp
   src/output/report.cpp
+  src/pipeline/agreement.cpp
   src/pipeline/api.cpp
   src/pipeline/batch.cpp
   src/pipeline/check_options.cpp
@@ -52,6 +55,7 @@ set(SDOFID_SOURCES
   src/pipeline/identify_decay.cpp
   src/pipeline/identify_file.cpp
   src/pipeline/identify_frf.cpp
+  src/pipeline/identify_frfs.cpp
   src/pipeline/identify_impact.cpp
   src/pipeline/identify_multi.cpp
   src/pipeline/identify_sweep.cpp
@@ -64,11 +68,13 @@ set(SDOFID_PRIVATE_HEADERS
   src/dsp/median.hpp
   src/fit/ceres_support.hpp
   src/fit/fit_quality.hpp
+  src/fit/frf_support.hpp
   src/io/csv_head.hpp
   src/io/csv_text.hpp
   src/io/file_kind.hpp
   src/io/loaders.hpp
   src/output/format.hpp
+  src/pipeline/agreement.hpp
   src/pipeline/check_options.hpp
   src/pipeline/damping_model.hpp
   src/pipeline/decay_stages.hpp
@@ -95,6 +101,7 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/fit/decay_fit.hpp
   sdofid/fit/frf_fit.hpp
   sdofid/fit/joint_decay_fit.hpp
+  sdofid/fit/joint_frf_fit.hpp
   sdofid/fit/psd_fit.hpp
   sdofid/fit/sweep.hpp
   sdofid/io/csv.hpp

@@ -283,6 +283,8 @@ void bind_parts(py::module_& m) {
                     "standard error of zeta (nan: none; inf: unbounded)")
       .def_readonly("amplitude", &ModeEstimate::amplitude,
                     "amplitude (decays) or residue magnitude (FRFs) per channel, in its units")
+      .def_readonly("residue", &ModeEstimate::residue,
+                    "several FRFs: the complex residue per channel (empty otherwise)")
       .def("__repr__", [](const ModeEstimate& e) {
         return "<sdofid.ModeEstimate f_n=" + number_text(e.natural_frequency_hz) +
                " Hz, zeta=" + number_text(e.damping_ratio) + ">";
@@ -294,7 +296,11 @@ void bind_parts(py::module_& m) {
       .def_readonly("quantity", &ChannelResult::quantity, "e.g. 'acceleration', or empty")
       .def_readonly("estimate", &ChannelResult::estimate, "the channel's dominant mode")
       .def_readonly("modes", &ChannelResult::modes, "every mode seen in the channel")
-      .def_readonly("status", &ChannelResult::status);
+      .def_readonly("status", &ChannelResult::status)
+      .def_readonly("model", &ChannelResult::model, "FRFs: the shape fitted, or empty")
+      .def_property_readonly(
+          "model_source", [](const ChannelResult& c) { return std::string(sdofid::to_string(c.model_source)); },
+          "FRFs: where the shape came from (option, names, header, criterion, default)");
   using sdofid::HitResult;
   py::class_<HitResult>(m, "HitResult", "One decay of a record holding several (hits, plucks).")
       .def_readonly("start_s", &HitResult::start_s, "start of the decay in s")

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "pipeline/multi_frf_sim.hpp"
 
 namespace sdofid::test {
 namespace {
@@ -186,6 +187,63 @@ TEST(Cli, SeveralColumnsAreEachIdentified) {
   for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(j["channels"][k]["channel"], std::string(1, char('a' + k)));
   EXPECT_NE(j["method"], "joint_time_fit");
   EXPECT_TRUE(j["natural_frequency_hz_std"].is_null()) << j["natural_frequency_hz_std"];
+  std::filesystem::remove_all(dir);
+}
+
+// A seeded table of three FRFs of one pole (residues 1, -0.5, 0.25), as a CSV and as a
+// universal file with three dataset-58 blocks.
+std::vector<FrfRecord> three_frfs() {
+  sdofid::testing::MultiFrfTest t;
+  const double fn = 75.0, zeta = 0.012, peak = 1.0 / (2.0 * zeta);
+  t.channels = {{fn, zeta, 1.0, 0.01 * peak}, {fn, zeta, -0.5, 0.005 * peak}, {fn, zeta, 0.25, 0.003 * peak}};
+  t.f_max_hz = 150.0;
+  return sdofid::testing::multi_frf_records(t);
+}
+
+void expect_three_channels_and_a_global_fit(const json& j, const std::vector<std::string>& names) {
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j["kind"], "frf");
+  EXPECT_EQ(j["method"], "joint_frf_fit");
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_NEAR(j["natural_frequency_hz"].get<double>(), 75.0, 4.0 * j["natural_frequency_hz_std"].get<double>());
+  EXPECT_NEAR(j["damping_ratio"].get<double>(), 0.012, 4.0 * j["damping_ratio_std"].get<double>());
+  ASSERT_EQ(j["channels"].size(), names.size());
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const json& c = j["channels"][k];
+    EXPECT_EQ(c["channel"], names[k]);
+    EXPECT_EQ(c["role"], "response");
+    for (const char* f : {"natural_frequency_hz", "natural_frequency_hz_std", "damping_ratio", "damping_ratio_std"})
+      EXPECT_TRUE(c[f].is_number()) << f;
+    EXPECT_GT(c["natural_frequency_hz_std"].get<double>(), j["natural_frequency_hz_std"].get<double>());
+  }
+  ASSERT_EQ(j["modes"].size(), 1u);
+  ASSERT_EQ(j["modes"][0]["residue"].size(), names.size());
+  EXPECT_LT(j["modes"][0]["residue"][1][0].get<double>(), 0.0);  // the sign-flipped residue
+}
+
+TEST(Cli, EveryFrfOfATableAndOfAUniversalFileWithAGlobalFit) {
+  const auto dir = std::filesystem::temp_directory_path() / ("sdofid-frfs-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto frfs = three_frfs();
+  sdofid::testing::write_multi_frf_csv(frfs, dir / "frfs.csv");
+  ASSERT_TRUE(sdofid::testing::write_multi_frf_uff(frfs, dir / "frfs.uff"));
+  const CliRun a = run_cli({"--json", (dir / "frfs.csv").string()});
+  EXPECT_EQ(a.exit_code, 0) << a.err;
+  expect_three_channels_and_a_global_fit(parse_one(a), {"H1", "H2", "H3"});
+  const CliRun b = run_cli({"--json", (dir / "frfs.uff").string()});
+  EXPECT_EQ(b.exit_code, 0) << b.err;
+  expect_three_channels_and_a_global_fit(parse_one(b), {"2:+Z", "3:+Z", "4:+Z"});
+  // --column and --block still pick one FRF.
+  const json c = parse_one(run_cli({"--json", "--column", "H3", (dir / "frfs.csv").string()}));
+  EXPECT_EQ(c["method"], "frf_fit");
+  EXPECT_FALSE(c.contains("channels"));
+  const json d = parse_one(run_cli({"--json", "--block", "2", (dir / "frfs.uff").string()}));
+  EXPECT_EQ(d["method"], "frf_fit");
+  EXPECT_FALSE(d.contains("channels"));
+  // The text report lists the channels.
+  const CliRun t = run_cli({(dir / "frfs.csv").string()});
+  EXPECT_NE(t.out.find("joint_frf_fit"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("H3"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

@@ -18,6 +18,7 @@
 #include "sdofid/fit/decay_fit.hpp"
 #include "sdofid/fit/frf_fit.hpp"
 #include "sdofid/fit/joint_decay_fit.hpp"
+#include "sdofid/fit/joint_frf_fit.hpp"
 #include "sdofid/fit/psd_fit.hpp"
 #include "sdofid/fit/sweep.hpp"
 #include "sdofid/io/csv.hpp"

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "fit/ceres_support.hpp"
+#include "fit/frf_support.hpp"
 #include "dsp/median.hpp"
 
 namespace sdofid {
@@ -20,61 +21,9 @@ using Complex = std::complex<double>;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMaxDamping = 3.0;
 constexpr double kMinDamping = 1e-8;
-// chi^2(1) beyond 10.83 has probability 0.1 % under constant noise (chi^2 table): the
-// Breusch-Pagan test's level, so that white-noise FRFs keep s^2 (J^T J)^-1 (the bound-attaining
-// standard errors) in 999 of 1000.
-constexpr double kHeteroscedasticChi2 = 10.83;
-// A sandwich standard error over twice the classical one (variance 4x) is no scatter of the
-// sandwich under constant noise (its mean std ratio there is 1.0-1.4: frf_fit_test's
-// efficiency configurations), but the noise's growth with |H|.
-constexpr double kSandwichRatio = 2.0;
-
-// shape(Omega; zeta) = N / D and its derivatives, D = 1 - Omega^2 + i 2 zeta Omega (section 4).
-struct ShapeEval {
-  Complex h, dh_dw, dh_dz;
-};
-
-ShapeEval shape_with_derivatives(FrfModel model, double w, double z) {
-  const Complex i(0.0, 1.0);
-  const Complex d(1.0 - w * w, 2.0 * z * w);
-  const Complex dd_dw(-2.0 * w, 2.0 * z);
-  const Complex dd_dz(0.0, 2.0 * w);
-  Complex n = 1.0, dn_dw = 0.0, dn_dz = 0.0;
-  switch (model) {
-    case FrfModel::kReceptance:
-    case FrfModel::kAccelerometer:
-      break;
-    case FrfModel::kMobility:
-      n = i * w;
-      dn_dw = i;
-      break;
-    case FrfModel::kAccelerance:
-      n = -w * w;
-      dn_dw = -2.0 * w;
-      break;
-    case FrfModel::kBaseRelative:
-    case FrfModel::kEccentricMass:
-    case FrfModel::kSeismometer:
-      n = w * w;
-      dn_dw = 2.0 * w;
-      break;
-    case FrfModel::kTransmissibility:
-      n = Complex(1.0, 2.0 * z * w);
-      dn_dw = Complex(0.0, 2.0 * z);
-      dn_dz = Complex(0.0, 2.0 * w);
-      break;
-    case FrfModel::kTransmittedForce:
-      n = Complex(w * w, 2.0 * z * w * w * w);
-      dn_dw = Complex(2.0 * w, 6.0 * z * w * w);
-      dn_dz = Complex(0.0, 2.0 * w * w * w);
-      break;
-  }
-  ShapeEval e;
-  e.h = n / d;
-  e.dh_dw = (dn_dw - e.h * dd_dw) / d;
-  e.dh_dz = (dn_dz - e.h * dd_dz) / d;
-  return e;
-}
+using detail::kSandwichRatio;
+using detail::ShapeEval;
+using detail::shape_with_derivatives;
 
 // The data as the solver sees them: scaled to max |y| = 1, weights 1 / sigma normalised.
 struct Data {
@@ -482,25 +431,6 @@ void gain_std(const Data& d, const Blocks& b, const double* cg, double s2, FrfFi
   r.gain_phase_std_rad = std::sqrt(std::max(0.0, vp * s2));
 }
 
-// Koenker's studentised Breusch-Pagan test that the noise grows with |H|: n R^2 of the
-// regression of each line's squared residual on |H|^2 (the data's), chi^2(1) under constant
-// noise; beyond kHeteroscedasticChi2 the noise is taken as growing with the signal.
-bool noise_grows_with_magnitude(const Data& d, const std::vector<double>& r, std::size_t gs) {
-  const std::size_t n = d.y.size();
-  if (r.size() != n * gs || n < 3) return false;
-  double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    const double x = std::norm(d.y[j]);
-    double u = 0;
-    for (std::size_t k = 0; k < gs; ++k) u += r[gs * j + k] * r[gs * j + k];
-    sx += x, sy += u, sxx += x * x, syy += u * u, sxy += x * u;
-  }
-  const double nn = static_cast<double>(n);
-  const double cxx = sxx - sx * sx / nn, cyy = syy - sy * sy / nn, cxy = sxy - sx * sy / nn;
-  if (!(cxx > 0.0) || !(cyy > 0.0) || !(cxy > 0.0)) return false;
-  return nn * cxy * cxy / (cxx * cyy) > kHeteroscedasticChi2;
-}
-
 // Where the noise grows with |H| (multiplicative noise: the Breusch-Pagan test fires, or, with
 // too few lines at a sharp resonance for that test, the sandwich's std exceeds kSandwichRatio
 // times the classical one), s^2 (J^T J)^-1 understates the
@@ -519,7 +449,8 @@ void widen_by_sandwich(const Data& d, Blocks& b, ceres::Problem& problem, FrfFit
   const double z_std = r.damping_ratio * std::sqrt((*c)(1, 1));
   const bool far_apart = fn_std > kSandwichRatio * r.natural_frequency_hz_std ||
                          z_std > kSandwichRatio * r.damping_ratio_std;
-  r.noise_grows_with_magnitude = noise_grows_with_magnitude(d, res, static_cast<std::size_t>(gs));
+  r.noise_grows_with_magnitude =
+      detail::noise_grows_with_magnitude(d.y, res, static_cast<std::size_t>(gs));
   if (!far_apart && !r.noise_grows_with_magnitude) return;
   r.heteroscedastic = true;
   r.natural_frequency_hz_std = std::max(r.natural_frequency_hz_std, fn_std);

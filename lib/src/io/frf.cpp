@@ -575,6 +575,18 @@ Expected<FrfRecord> to_frf_record(const Table& table, std::string_view column_sp
   return rec;
 }
 
+Expected<std::vector<FrfRecord>> to_frf_records(const Table& table) {
+  auto groups = list_frf_columns(table);
+  if (!groups) return std::unexpected(groups.error());
+  std::vector<FrfRecord> out;
+  for (std::size_t i = 0; i < groups->size(); ++i) {
+    auto rec = to_frf_record(table, std::to_string(i + 1));
+    if (!rec) return std::unexpected(rec.error());
+    out.push_back(std::move(*rec));
+  }
+  return out;
+}
+
 Expected<FrfRecord> load_frf(const std::filesystem::path& path, std::string_view column_spec,
                              const CsvOptions& csv) {
   auto table = read_csv(path, csv);

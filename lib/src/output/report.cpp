@@ -82,6 +82,11 @@ ordered_json modes_json(const std::vector<ModeEstimate>& modes) {
     ordered_json amp = ordered_json::array();
     for (double v : m.amplitude) amp.push_back(num(v));
     j["amplitude"] = std::move(amp);
+    if (!m.residue.empty()) {
+      ordered_json res = ordered_json::array();
+      for (const std::complex<double>& r : m.residue) res.push_back({num(r.real()), num(r.imag())});
+      j["residue"] = std::move(res);
+    }
     a.push_back(std::move(j));
   }
   return a;
@@ -107,6 +112,10 @@ ordered_json channels_json(const std::vector<ChannelResult>& channels) {
     j["quantity"] = c.quantity;
     put_numbers(j, c.estimate);
     j["status"] = status_name(c.status);
+    if (!c.model.empty()) {
+      j["model"] = c.model;
+      j["model_source"] = std::string(to_string(c.model_source));
+    }
     if (!c.modes.empty()) j["modes"] = modes_json(c.modes);
     a.push_back(std::move(j));
   }

@@ -7,10 +7,16 @@
 #include <string>
 
 #include "dsp/median.hpp"
+#include "pipeline/agreement.hpp"
 #include "sdofid/pipeline/qualify.hpp"
 
 namespace sdofid {
 namespace {
+
+using detail::chi2_quantile;
+using detail::kZ999;
+using detail::pool;
+using detail::Pooled;
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -54,34 +60,9 @@ TimeRecord slice(const TimeRecord& rec, std::size_t channel, std::size_t b, std:
   return out;
 }
 
-// Wilson-Hilferty: the q quantile of chi^2 with k degrees of freedom (z the normal quantile).
-double chi2_quantile(double k, double z) {
-  const double a = 2.0 / (9.0 * k);
-  return k * std::pow(1.0 - a + z * std::sqrt(a), 3.0);
-}
-constexpr double kZ999 = 3.0902;  // normal 0.999 quantile, for kHitsChi2Quantile
 // Quiet samples before a hit's segment: the decay pipeline recognises a pre-trigger of at
 // least 16 samples or a period (identify_decay.cpp, step 3); 32 leaves room for the rise.
 constexpr std::size_t kMinPretrigger = 32;
-
-struct Pooled {
-  double value = kNaN, std = kNaN, chi2 = 0.0;
-};
-
-Pooled pool(const std::vector<double>& v, const std::vector<double>& s) {
-  double sw = 0.0, swv = 0.0;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const double w = 1.0 / (s[i] * s[i]);
-    sw += w;
-    swv += w * v[i];
-  }
-  Pooled p;
-  p.value = swv / sw;
-  for (std::size_t i = 0; i < v.size(); ++i) p.chi2 += std::pow((v[i] - p.value) / s[i], 2.0);
-  const double dof = static_cast<double>(v.size()) - 1.0;
-  p.std = std::sqrt(1.0 / sw) * std::sqrt(std::max(1.0, dof > 0 ? p.chi2 / dof : 1.0));
-  return p;
-}
 
 bool poolable(const Identification& id, bool ok_only) {
   const Estimate& r = id.recommended;

@@ -189,6 +189,42 @@ Expected<Identification> from_time_record(const TimeRecord& rec, const FileOptio
   return id;
 }
 
+// "2:+Z": a UFF DOF as node and direction (X, Y, Z translations, RX, RY, RZ rotations).
+std::string dof_name(int node, int direction) {
+  static constexpr const char* kAxes[] = {"X", "Y", "Z", "RX", "RY", "RZ"};
+  std::string out = std::to_string(node);
+  const int a = direction < 0 ? -direction : direction;
+  if (a >= 1 && a <= 6) out += std::string(":") + (direction < 0 ? "-" : "+") + kAxes[a - 1];
+  else if (direction != 0) out += ":" + std::to_string(direction);
+  return out;
+}
+
+bool all_frequency_blocks(const std::vector<UffFunction>& blocks) {
+  return std::none_of(blocks.begin(), blocks.end(), [](const UffFunction& f) {
+    return f.function_type == kUffTimeResponse;
+  });
+}
+
+// Every block of a universal file of FRFs (no --block): each named by its response DOF (and its
+// reference DOF where two blocks share a response), then identify_frfs.
+Expected<Identification> from_uff_frfs(const std::vector<UffFunction>& blocks,
+                                       const std::filesystem::path& path, const FileOptions& o) {
+  std::vector<FrfRecord> frfs;
+  std::vector<std::string> names;
+  for (const UffFunction& fn : blocks) {
+    auto frf = to_frf_record(fn, path.string());
+    if (!frf) return std::unexpected(frf.error());
+    names.push_back(dof_name(fn.response_node, fn.response_direction));
+    frfs.push_back(std::move(*frf));
+  }
+  for (std::size_t k = 0; k < frfs.size(); ++k) {
+    const bool shared = std::count(names.begin(), names.end(), names[k]) > 1;
+    frfs[k].name = shared ? names[k] + "/" + dof_name(blocks[k].reference_node, blocks[k].reference_direction)
+                          : names[k];
+  }
+  return identify_frfs(frfs, o.identify);
+}
+
 Expected<Identification> from_uff(const std::filesystem::path& path, const FileOptions& o) {
   auto blocks = read_uff58(path);
   if (!blocks) return std::unexpected(blocks.error());
@@ -202,6 +238,8 @@ Expected<Identification> from_uff(const std::filesystem::path& path, const FileO
                         path.string());
     }
     index = *o.block - 1;
+  } else if (nb > 1 && all_frequency_blocks(*blocks)) {
+    return from_uff_frfs(*blocks, path, o);
   } else if (nb > 1) {
     return make_error(ErrorCode::kInvalidArgument,
                       "the file has " + std::to_string(nb) + " dataset-58 blocks: choose one with --block 1.." +
@@ -241,6 +279,14 @@ Expected<Identification> from_table(const std::filesystem::path& path, const Fil
   auto table = read_csv(path);
   if (!table) return std::unexpected(table.error());
   if (looks_like_frf_table(*table)) {
+    if (o.column.empty()) {
+      auto columns = list_frf_columns(*table);
+      if (columns && columns->size() > 1) {
+        auto frfs = to_frf_records(*table);
+        if (!frfs) return std::unexpected(frfs.error());
+        return identify_frfs(*frfs, o.identify);
+      }
+    }
     auto frf = to_frf_record(*table, o.column);
     if (!frf) return std::unexpected(frf.error());
     return identify_frf(*frf, o.identify);

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "output/format.hpp"
+#include "pipeline/agreement.hpp"
 #include "pipeline/modes.hpp"
 #include "sdofid/fit/joint_decay_fit.hpp"
 
@@ -16,9 +17,6 @@ namespace {
 
 std::string num(double v, int digits = 5) { return detail::significant(v, digits); }
 
-// Channels whose estimates differ by more than this many combined standard errors disagree
-// (3: a pair of consistent estimates differs by more about 0.3 % of the time).
-constexpr double kDisagreeSigmas = 3.0;
 // Modes of different channels within this relative frequency are the same mode.
 constexpr double kSameModeRelative = 0.05;
 // At most this many modes in the joint fit (the decay route fits at most three a channel).
@@ -29,12 +27,7 @@ std::size_t index_at_or_after(const std::vector<double>& t, double v) {
   return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), v) - t.begin());
 }
 
-double number_of(const Estimate& e, std::string_view name) {
-  for (const auto& [k, v] : e.numbers) {
-    if (k == name) return v;
-  }
-  return kNaN;
-}
+using detail::number_of;
 
 // One channel identified on its own.
 struct Own {
@@ -63,36 +56,8 @@ std::vector<ModeGuess> joint_start(const std::vector<Own>& own, std::size_t best
   return g;
 }
 
-std::vector<std::string> disagreements(const std::vector<ChannelResult>& ch) {
-  std::vector<std::string> w;
-  for (std::size_t i = 0; i < ch.size(); ++i) {
-    for (std::size_t j = i + 1; j < ch.size(); ++j) {
-      const ModeEstimate &a = ch[i].estimate, &b = ch[j].estimate;
-      const bool f_off = detail::sigmas_apart(a.natural_frequency_hz, a.natural_frequency_hz_std,
-                                      b.natural_frequency_hz, b.natural_frequency_hz_std) > kDisagreeSigmas;
-      const bool z_off = detail::sigmas_apart(a.damping_ratio, a.damping_ratio_std, b.damping_ratio,
-                                      b.damping_ratio_std) > kDisagreeSigmas;
-      if (!f_off && !z_off) continue;
-      w.push_back("the channels " + ch[i].channel + " and " + ch[j].channel + " disagree beyond " +
-                  "their errors: f_n " + num(a.natural_frequency_hz, 6) + " and " +
-                  num(b.natural_frequency_hz, 6) + " Hz, zeta " + num(a.damping_ratio, 4) +
-                  " and " + num(b.damping_ratio, 4) +
-                  " (different modes, a nonlinearity, or a sensor problem); the joint estimate "
-                  "averages them");
-    }
-  }
-  return w;
-}
-
 Estimate joint_estimate(const JointDecayFitResult& j, std::size_t channels) {
-  Estimate e;
-  e.method = "joint_time_fit";
-  const ModeFit& m = j.modes.front();
-  e.natural_frequency_hz = m.natural_frequency_hz;
-  e.natural_frequency_hz_std = m.natural_frequency_hz_std;
-  e.damping_ratio = m.damping_ratio;
-  e.damping_ratio_std = m.damping_ratio_std;
-  e.damped_frequency_hz = damped_frequency_hz(e.natural_frequency_hz, e.damping_ratio);
+  Estimate e = detail::mode_fit_estimate(j.modes.front(), "joint_time_fit");
   e.numbers = {{"channels", static_cast<double>(channels)},
                {"modes", static_cast<double>(j.modes.size())},
                {"chi2_per_dof", j.chi2_per_dof},
@@ -238,7 +203,7 @@ Expected<Identification> identify_responses(const TimeRecord& rec, const RecordP
   id.fit.iterations = joint->iterations;
   id.fit.residuals = joint->residuals;
   id.fit.parameters = joint->parameters;
-  for (auto& w : disagreements(id.channels)) warnings.push_back(std::move(w));
+  for (auto& w : detail::disagreements(id.channels)) warnings.push_back(std::move(w));
   if (opt.mass_kg) {
     id.physical = physical_parameters(*opt.mass_kg, je.natural_frequency_hz, je.damping_ratio);
   }

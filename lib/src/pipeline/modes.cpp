@@ -42,6 +42,24 @@ ModeEstimate mode_of(const Estimate& e) {
   return m;
 }
 
+Estimate mode_fit_estimate(const ModeFit& m, std::string method) {
+  Estimate e;
+  e.method = std::move(method);
+  e.natural_frequency_hz = m.natural_frequency_hz;
+  e.natural_frequency_hz_std = m.natural_frequency_hz_std;
+  e.damping_ratio = m.damping_ratio;
+  e.damping_ratio_std = m.damping_ratio_std;
+  e.damped_frequency_hz = damped_frequency_hz(e.natural_frequency_hz, e.damping_ratio);
+  return e;
+}
+
+double number_of(const Estimate& e, std::string_view name) noexcept {
+  for (const auto& [k, v] : e.numbers) {
+    if (k == name) return v;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 void sort_by_frequency(std::vector<ModeEstimate>& modes) {
   std::stable_sort(modes.begin(), modes.end(), [](const ModeEstimate& a, const ModeEstimate& b) {
     return a.natural_frequency_hz < b.natural_frequency_hz;

@@ -1,6 +1,8 @@
 // Private: the modes of a fitted decay as Identification::modes lists them (issue 21, item 6).
 #pragma once
 
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "sdofid/fit/decay_fit.hpp"
@@ -30,6 +32,12 @@ namespace sdofid::detail {
 
 /// The four numbers of an estimate as a mode (no amplitude).
 [[nodiscard]] ModeEstimate mode_of(const Estimate& estimate);
+
+/// An estimate named `method` with a fitted mode's four numbers and f_d (no numbers, no note).
+[[nodiscard]] Estimate mode_fit_estimate(const ModeFit& mode, std::string method);
+
+/// The estimator-specific number `name` of an estimate (Estimate::numbers), NaN when absent.
+[[nodiscard]] double number_of(const Estimate& estimate, std::string_view name) noexcept;
 
 /// Sorts modes by frequency.
 void sort_by_frequency(std::vector<ModeEstimate>& modes);

@@ -47,6 +47,7 @@ std::string_view suspicion_code(Suspicion s) noexcept {
     case Suspicion::kMissingSamples: return "missing_samples";
     case Suspicion::kRecordTooShort: return "record_too_short";
     case Suspicion::kSpectralRdDisagree: return "spectral_rd_disagree";
+    case Suspicion::kChannelsDisagree: return "channels_disagree";
   }
   return "unknown";
 }
@@ -89,6 +90,9 @@ std::string_view suspicion_text(Suspicion s) noexcept {
              "record-length rule): its standard errors are optimistic";
     case Suspicion::kSpectralRdDisagree:
       return "suspect: the spectral and random-decrement estimates disagree beyond their errors";
+    case Suspicion::kChannelsDisagree:
+      return "suspect: the channels' own poles disagree beyond their errors with one shared pole "
+             "(chi^2 test): different modes, a nonlinearity, or a sensor problem";
   }
   return "suspect";
 }

@@ -59,6 +59,10 @@ struct FrfColumnInfo {
 [[nodiscard]] Expected<FrfRecord> to_frf_record(const Table& table,
                                                 std::string_view column_spec = {});
 
+/// Every FRF of an FRF table, in file order: to_frf_record of each (its 1-based position), with
+/// the same checks and errors.
+[[nodiscard]] Expected<std::vector<FrfRecord>> to_frf_records(const Table& table);
+
 /// read_csv followed by to_frf_record.
 [[nodiscard]] Expected<FrfRecord> load_frf(const std::filesystem::path& path,
                                            std::string_view column_spec = {},

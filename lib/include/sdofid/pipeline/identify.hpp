@@ -1,5 +1,6 @@
 #pragma once
 
+#include <complex>
 #include <cstddef>
 #include <filesystem>
 #include <limits>
@@ -91,6 +92,7 @@ enum class Suspicion {
   kMissingSamples,       ///< samples were missing: only the longest gap-free part was analysed
   kRecordTooShort,       ///< ambient: fewer correlation times 1 / (zeta w_n) than the estimators need
   kSpectralRdDisagree,   ///< ambient: the spectral and random-decrement estimates disagree
+  kChannelsDisagree,     ///< the channels' own poles disagree with one shared pole (chi^2 test)
 };
 
 /// What a channel of a record is taken to be.
@@ -112,6 +114,9 @@ struct ModeEstimate {
   /// Amplitude (decays) or residue magnitude (FRFs), one per channel of the record, in the
   /// channel's own units.
   std::vector<double> amplitude;
+  /// FRFs of a global fit: the complex residue (the gain G of THEORY.md section 4) per channel,
+  /// in the channel's own units and sign convention; empty otherwise.
+  std::vector<std::complex<double>> residue;
 };
 
 /// One channel's own identification in a record of several responses or FRFs.
@@ -122,6 +127,10 @@ struct ChannelResult {
   ModeEstimate estimate;  ///< the channel's own dominant mode
   std::vector<ModeEstimate> modes;  ///< every mode seen in the channel, by frequency
   Status status = Status::kOk;
+  /// FRFs: the shape fitted to the channel ("receptance", ...) and where it came from; empty
+  /// for time channels.
+  std::string model;
+  ModelSource model_source = ModelSource::kDefault;
 };
 
 /// One decay of a record holding several (hammer hits, plucks).

@@ -2,6 +2,8 @@
 // (a force pulse and its responses) and several responses of one structure.
 #pragma once
 
+#include <span>
+
 #include "sdofid/core/error.hpp"
 #include "sdofid/core/record.hpp"
 #include "sdofid/pipeline/classify.hpp"
@@ -33,6 +35,20 @@ namespace sdofid {
 [[nodiscard]] Expected<Identification> identify_impact(const TimeRecord& record,
                                                        const RecordPlan& plan,
                                                        const IdentifyOptions& options = {});
+
+/// Several FRFs of one structure (the FRF columns of a table, the dataset-58 blocks of a
+/// universal file; issue 21, item 5): each identified on its own (identify_frf, its shape from
+/// the file; the FRFs whose shape nothing states take the one of least BIC summed over them) as
+/// Identification::channels (name, shape, quantity where the shape says it), then the global fit
+/// (fit_joint_frf over each FRF's own band: f_n and zeta shared, each FRF its own residue and
+/// residual terms, weighted by its own noise level) as the top-level estimate "joint_frf_fit",
+/// its modes (with every FRF's residue) in Identification::modes. Pairs of FRFs whose own poles
+/// differ by more than 3 combined standard errors are named in a warning; when the FRFs' own
+/// poles are inconsistent with the shared one (chi^2 beyond its 0.999 quantile) the joint std is
+/// widened by sqrt(chi^2 / dof) and the result is suspect (Suspicion::kChannelsDisagree). An FRF
+/// that cannot be identified is left out with a warning; when none can, the first one's error.
+[[nodiscard]] Expected<Identification> identify_frfs(std::span<const FrfRecord> frfs,
+                                                     const IdentifyOptions& options = {});
 
 /// The believed roles of every channel of `plan` (Identification::columns).
 [[nodiscard]] std::vector<ColumnBelief> column_beliefs(const RecordPlan& plan);
