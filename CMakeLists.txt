@@ -23,9 +23,19 @@ add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)
 endif()
+# Eigen takes glibc's malloc as 16-byte aligned except under AddressSanitizer
+# (Eigen/src/Core/util/Memory.h tests __SANITIZE_ADDRESS__), where it over-allocates and
+# offsets the pointer (handmade_aligned_malloc). Debian's Ceres is built without the sanitizer,
+# and the linker keeps one copy of each inline Eigen template: memory allocated by our copy of
+# JacobiSVD was freed by Ceres' BDCSVD with plain free ("attempting free on address which was
+# not malloc()-ed" in ceres::Covariance DENSE_SVD once a problem has more than 16 parameters,
+# where BDCSVD divides). ASan's allocator returns 16-byte aligned blocks on x86-64, so the
+# sanitized builds use the scheme Ceres was built with.
+set(SDOFID_EIGEN_MALLOC_AS_CERES EIGEN_MALLOC_ALREADY_ALIGNED=1)
 if(SDOFID_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(${SDOFID_EIGEN_MALLOC_AS_CERES})
 endif()
 if(SDOFID_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -37,6 +47,7 @@ if(SDOFID_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined -O1 -gline-tables-only -UNDEBUG)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(${SDOFID_EIGEN_MALLOC_AS_CERES})
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

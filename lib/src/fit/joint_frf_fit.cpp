@@ -205,11 +205,16 @@ Expected<void> check_options(std::span<const JointFrfChannel> channels, const Jo
   return {};
 }
 
-// The problem's data: every channel, the shared block's start and the lines' frequency range.
+// The problem's data: every channel, the parameter blocks and the lines' frequency range.
+// Every parameter block lives in one buffer, the shared poles first, then each channel's linear
+// block in channel order: ceres::Covariance orders the blocks by their addresses, so separate
+// allocations (whose order the allocator decides) gave covariances that differed from run to
+// run in the last digits. A moved Problem keeps the buffer, so the spans stay valid.
 struct Problem {
   std::vector<ChannelData> data;
-  std::vector<double> theta;
-  std::vector<std::vector<double>> linear;
+  std::vector<double> storage;
+  std::span<double> theta;                ///< log f_n, log zeta per mode
+  std::vector<std::span<double>> linear;  ///< each channel's linear block
   double f_min = 0.0, f_max = 0.0;
   std::size_t residuals = 0, parameters = 0;
 };
@@ -231,11 +236,21 @@ Expected<Problem> problem_data(std::span<const JointFrfChannel> channels, const 
     return make_error(ErrorCode::kInvalidArgument,
                       "fit_joint_frf: " + std::to_string(p.residuals) + " residuals are too few for " +
                           std::to_string(p.parameters) + " parameters");
+  std::vector<double> theta;
   for (const ModeGuess& g : o.modes) {
-    p.theta.push_back(std::log(std::clamp(g.natural_frequency_hz, 0.5 * p.f_min * 1.0001, 2.0 * p.f_max / 1.0001)));
-    p.theta.push_back(std::log(std::clamp(g.damping_ratio, kMinDamping * 1.0001, kMaxDamping / 1.0001)));
+    theta.push_back(std::log(std::clamp(g.natural_frequency_hz, 0.5 * p.f_min * 1.0001, 2.0 * p.f_max / 1.0001)));
+    theta.push_back(std::log(std::clamp(g.damping_ratio, kMinDamping * 1.0001, kMaxDamping / 1.0001)));
   }
-  for (const ChannelData& d : p.data) p.linear.push_back(linear_start(d, p.theta));
+  p.storage = theta;
+  std::vector<std::size_t> at;
+  for (const ChannelData& d : p.data) {
+    at.push_back(p.storage.size());
+    const std::vector<double> lin = linear_start(d, theta);
+    p.storage.insert(p.storage.end(), lin.begin(), lin.end());
+  }
+  p.theta = std::span<double>(p.storage).first(theta.size());
+  for (std::size_t k = 0; k < p.data.size(); ++k)
+    p.linear.push_back(std::span<double>(p.storage).subspan(at[k], p.data[k].linear_size()));
   return p;
 }
 
@@ -312,7 +327,7 @@ void standard_errors(Problem& p, ceres::Problem& problem, const ceres::Solver::S
 void channel_fits(const Problem& p, JointFrfFitResult& r) {
   for (std::size_t k = 0; k < p.data.size(); ++k) {
     const ChannelData& d = p.data[k];
-    const std::vector<double>& lin = p.linear[k];
+    const std::span<const double> lin = p.linear[k];
     JointFrfChannelFit c;
     for (std::size_t m = 0; m < d.modes; ++m) c.gain.push_back(mode_gain(d, lin.data(), m) * d.scale);
     if (d.residual && !d.magnitude) {
