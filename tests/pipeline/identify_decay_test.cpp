@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "sdofid/model/crlb.hpp"
 #include "sdofid/pipeline/identify.hpp"
@@ -474,6 +476,73 @@ TEST(IdentifyDecay, SteadySineIsFlaggedAsHardlyDecaying) {
   bool warned = false;
   for (const auto& w : id->warnings) warned |= w.find("hardly decays") != std::string::npos;
   EXPECT_TRUE(warned);
+}
+
+}  // namespace
+}  // namespace sdofid
+
+namespace sdofid {
+namespace {
+
+bool any_warning_has(const Identification& id, const std::string& text) {
+  for (const auto& w : id.warnings) {
+    if (w.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+// Seeded white noise of std `sigma` added to x.
+void add_noise(std::vector<double>& x, double sigma, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, sigma);
+  for (double& v : x) v += n(rng);
+}
+
+// Three modes, the weaker two near 3 and 7 x f_d (each spectral peak about 15 % of the
+// dominant one, well above any distortion harmonic of a decay): all three are modes, none a
+// harmonic. The harmonic test's 6 % x n tolerance alone would call both harmonics.
+TEST(IdentifyDecay, ModesNearIntegerMultiplesOfTheFundamentalAreModes) {
+  const double fs = 2000.0;
+  struct M { double fn, zeta, amp, phase; };
+  const M modes[] = {{25.0, 0.02, 1.0, 0.3}, {75.8, 0.03, 0.7, 1.1}, {173.5, 0.012, 0.6, -0.4}};
+  std::vector<double> x(12000, 0.0);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double t = static_cast<double>(i) / fs;
+    for (const M& m : modes) {
+      const double wn = kTwoPi * m.fn, wd = wn * std::sqrt(1.0 - m.zeta * m.zeta);
+      x[i] += m.amp * std::exp(-m.zeta * wn * t) * std::cos(wd * t + m.phase);
+    }
+  }
+  add_noise(x, 1e-3, 21);
+  auto id = identify_free_decay(make_record(x, fs), 0);
+  ASSERT_TRUE(id) << id.error().message;
+  EXPECT_FALSE(any_warning_has(*id, "harmonic"));
+  ASSERT_EQ(id->modes.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_NEAR(id->modes[k].natural_frequency_hz / modes[k].fn, 1.0, 2e-3) << "mode " << k;
+    EXPECT_NEAR(id->modes[k].damping_ratio / modes[k].zeta, 1.0, 0.05) << "mode " << k;
+  }
+}
+
+// A linear decay seen through a sensor with a quadratic term, y = x + c x^2 (c = 0.2 / A, a
+// strongly distorting transducer): its second harmonic, c A / 2 of the fundamental at the
+// start and decaying twice as fast (a spectral peak of about c A / 4 = 5 % of the dominant
+// one), is a harmonic, reported as a nonlinearity; no mode at 2 f_d is added.
+TEST(IdentifyDecay, AStrongDistortionHarmonicIsStillAHarmonic) {
+  const double fs = 1000.0, fn = 10.0, zeta = 0.01, c = 0.2, wn = kTwoPi * fn;
+  const double wd = wn * std::sqrt(1.0 - zeta * zeta);
+  std::vector<double> x(8000);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double t = static_cast<double>(i) / fs;
+    const double u = std::exp(-zeta * wn * t) * std::cos(wd * t + 0.4);
+    x[i] = u + c * u * u;
+  }
+  add_noise(x, 1e-3, 22);
+  auto id = identify_free_decay(make_record(x, fs), 0);
+  ASSERT_TRUE(id) << id.error().message;
+  EXPECT_TRUE(any_warning_has(*id, "harmonic at 2 x f_d"));
+  ASSERT_EQ(id->modes.size(), 1u);
+  EXPECT_NEAR(id->modes[0].natural_frequency_hz / fn, 1.0, 0.02);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -96,6 +97,8 @@ struct DecayStart {
 struct SpectralModes {
   std::vector<ModeGuess> extra;  ///< at most 2
   double harmonic = 0.0;         ///< order of a harmonic of f_d in the spectrum (0: none)
+  /// The dominant spectral peak's magnitude (a harmonic stands far below it; +inf: unknown).
+  double dominant_magnitude = std::numeric_limits<double>::infinity();
   double isolate_low_hz = 0.0, isolate_high_hz = 0.0;
 };
 

@@ -245,8 +245,26 @@ constexpr double kWeakModeOverFloor = 12.0;
 constexpr double kWeakModeOverDominant = 0.03;
 constexpr double kModeSeparation = 0.25;
 constexpr double kModeSeparationLines = 6.0;
-// A peak within 6 % of an integer multiple (above 1.5) of f_d is a harmonic: a nonlinearity.
+// A peak within 6 % of an integer multiple (above 1.5) of f_d is a harmonic: a nonlinearity,
+// when it could not be another mode: when it is weak (a distortion harmonic of a decaying
+// oscillation decays n times as fast as its fundamental and its spectral peak stands that much
+// lower again) or not resolved from the dominant peak's skirt (kModeProminence). Measured
+// (identify_decay's first spectrum, peak over the dominant one): the near-integer peaks of the
+// field nonlinear decays 1.2-4.6 %; the resolved third harmonic of the seismometer_blow5 real
+// record (a pendulum whose period shortens 15.8 -> 13 s) 6.8 %, its and seismometer_blow's
+// second harmonics 20-24 % but unresolved (prominence 1.7-1.9); the real modes of the field
+// multimode decays near 3 and 7 f_d 11.1-12.1 %. 9 % is near the geometric middle of 6.8 and
+// 11.1 %.
 constexpr double kHarmonicTolerance = 0.06;
+constexpr double kHarmonicMaxOverDominant = 0.09;
+
+// Is a peak of `magnitude` at `ratio` x f_d a harmonic of the dominant peak (of `dominant`)?
+// `resolved`: the peak rises kModeProminence above the valley towards the dominant one.
+bool is_harmonic(double ratio, double magnitude, double dominant, bool resolved) {
+  const double order = std::round(ratio);
+  return ratio > 1.5 && std::abs(ratio - order) < kHarmonicTolerance * order &&
+         (!resolved || !(magnitude > kHarmonicMaxOverDominant * dominant));
+}
 // A mode's peak rises at least twice above the lowest line towards the dominant peak (6 dB).
 constexpr double kModeProminence = 2.0;
 // Excursions of 4 / 6 noise std: a quiet stretch stays within 4 (a 6e-5 two-sided tail); noise
@@ -492,6 +510,7 @@ SpectralModes weaker_modes(const DecaySpectrum& spec, double fs, const IdentifyO
   const double f_dom = spec.dominant_hz;
   if (opt.band || !std::isfinite(f_dom)) return m;
   const std::vector<SpectralPeak>& speaks = spec.peaks;
+  if (!speaks.empty()) m.dominant_magnitude = speaks.front().magnitude;
   for (std::size_t k = 1; k < speaks.size() && m.extra.size() < 2; ++k) {
     const SpectralPeak& p = speaks[k];
     const double sep = std::abs(p.frequency_hz - f_dom);
@@ -500,21 +519,23 @@ SpectralModes weaker_modes(const DecaySpectrum& spec, double fs, const IdentifyO
       continue;
     }
     if (sep < kModeSeparation * f_dom || sep < kModeSeparationLines / spec.segment_duration_s) continue;
-    // Harmonics of the dominant frequency come from a nonlinearity, not from another mode.
-    const double ratio = p.frequency_hz / f_dom;
-    if (ratio > 1.5 && std::abs(ratio - std::round(ratio)) < kHarmonicTolerance * std::round(ratio)) {
-      m.harmonic = std::round(ratio);
-      continue;
-    }
-    // A maximum on the dominant peak's skirt (its leakage, which falls monotonically away
-    // from it, has a noise bump every few lines) is no mode: a mode's peak rises at least
-    // twice above the lowest line between it and the dominant peak (a prominence of 6 dB).
-    if (peak_prominence(spec.spectrum, p.bin, speaks.front().bin) < kModeProminence) continue;
+    // A maximum near a mode already taken is that mode's skirt, not a harmonic nor a mode.
     bool near_other = false;
     for (const auto& e : m.extra) {
       near_other |= std::abs(e.natural_frequency_hz - p.frequency_hz) < kModeSeparation * p.frequency_hz;
     }
     if (near_other) continue;
+    // A maximum on the dominant peak's skirt (its leakage, which falls monotonically away
+    // from it, has a noise bump every few lines) is no mode: a mode's peak rises at least
+    // twice above the lowest line between it and the dominant peak (a prominence of 6 dB).
+    const bool resolved = peak_prominence(spec.spectrum, p.bin, speaks.front().bin) >= kModeProminence;
+    // Harmonics of the dominant frequency come from a nonlinearity, not from another mode.
+    const double ratio = p.frequency_hz / f_dom;
+    if (is_harmonic(ratio, p.magnitude, m.dominant_magnitude, resolved)) {
+      m.harmonic = std::round(ratio);
+      continue;
+    }
+    if (!resolved) continue;
     m.extra.push_back({p.frequency_hz, 0.01});
     if (p.frequency_hz < f_dom) m.isolate_low_hz = std::max(m.isolate_low_hz, 0.5 * (p.frequency_hz + f_dom));
     if (p.frequency_hz > f_dom) m.isolate_high_hz = std::min(m.isolate_high_hz, 0.5 * (p.frequency_hz + f_dom));
@@ -726,9 +747,10 @@ DecayStartValues start_values(const DecayWindow& w, const DecaySignal& sig,
 namespace {
 
 // A weaker mode the first look missed shows in the residual's spectrum: the strongest residual
-// peak that is neither the mode nor a known one nor a harmonic, if it stands 12 x the floor.
+// peak that is neither the mode nor a known one nor a (weak) harmonic, if it stands 12 x the
+// floor. `dominant_magnitude`: the first spectrum's dominant peak (the same scaling).
 std::optional<double> residual_mode_hz(const DecayWindow& w, double fs, const DecayFitResult& fit,
-                                       const DecayFitOptions& fo) {
+                                       const DecayFitOptions& fo, double dominant_magnitude) {
   const std::span<const double> tw = w.t, xw = w.x;
   // The residual of the window's first (at most) 2^16 samples, where the modes are largest:
   // as for the first spectrum, O(1) for long records.
@@ -746,7 +768,7 @@ std::optional<double> residual_mode_hz(const DecayWindow& w, double fs, const De
   const double rfloor = median(rs.magnitude);
   for (const auto& p : rp) {
     const double ratio = p.frequency_hz / fm;
-    const bool harm = ratio > 1.5 && std::abs(ratio - std::round(ratio)) < kHarmonicTolerance * std::round(ratio);
+    const bool harm = is_harmonic(ratio, p.magnitude, dominant_magnitude, true);
     bool known = std::abs(p.frequency_hz - fm) < kModeSeparation * fm;
     for (const auto& e : fo.extra_modes) {
       known |= std::abs(p.frequency_hz - e.natural_frequency_hz) < kModeSeparation * p.frequency_hz;
@@ -766,9 +788,9 @@ double rss_of(const DecayFitResult& f) {
 
 // Adds residual modes to the fit while each explains significantly more (F ratio of its four
 // parameters) and refits: at most two extra modes.
-void add_residual_modes(const DecayWindow& w, double fs, TimeFit& tf) {
+void add_residual_modes(const DecayWindow& w, double fs, double dominant_magnitude, TimeFit& tf) {
   while (tf.result.converged && tf.result.nrmse > 1e-6 && tf.options.extra_modes.size() < 2) {
-    const std::optional<double> cand = residual_mode_hz(w, fs, tf.result, tf.options);
+    const std::optional<double> cand = residual_mode_hz(w, fs, tf.result, tf.options, dominant_magnitude);
     if (!cand) break;
     DecayFitOptions fo2 = tf.options;
     fo2.initial = {tf.result.mode.natural_frequency_hz, tf.result.mode.damping_ratio};
@@ -816,7 +838,9 @@ Expected<TimeFit> time_fit(const DecayWindow& w, double fs, const DecayStartValu
   tf.result = std::move(*fit);
   // Not with a band (it isolates the mode) nor for a visibly nonlinear record: its residual
   // holds distortion, not modes.
-  if (!opt.band && start.oscillating && modes.harmonic == 0.0) add_residual_modes(w, fs, tf);
+  if (!opt.band && start.oscillating && modes.harmonic == 0.0) {
+    add_residual_modes(w, fs, modes.dominant_magnitude, tf);
+  }
   return tf;
 }
 
