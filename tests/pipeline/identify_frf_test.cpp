@@ -399,21 +399,37 @@ TEST(IdentifyFrf, PhaseOfTheWrongModelIsReported) {
   const double fn = 20.0, z = 0.03;
   const FrfRecord acc = make_record(FrfModel::kAccelerance, fn, z, 10.0, 30.0, 0.02);
   IdentifyOptions o;
-  o.model = FrfModel::kReceptance;
-  auto wrong = identify_frf(acc, o);
-  ASSERT_TRUE(wrong.has_value());
-  EXPECT_TRUE(has_warning(*wrong, "not a receptance FRF"));
-  EXPECT_TRUE(has_warning(*wrong, "accelerance"));
   o.model = FrfModel::kAccelerance;
   auto right = identify_frf(acc, o);
   ASSERT_TRUE(right.has_value());
   EXPECT_FALSE(has_warning(*right, "fitted phase suggests"));
-  // Mobility data fitted as receptance: 90 deg off.
+  // Mobility data fitted as receptance or as accelerance: 90 deg off either way.
   const FrfRecord mob = make_record(FrfModel::kMobility, fn, z, 10.0, 30.0, 0.02);
-  o.model = FrfModel::kReceptance;
-  auto mobility = identify_frf(mob, o);
-  ASSERT_TRUE(mobility.has_value());
-  EXPECT_TRUE(has_warning(*mobility, "mobility"));
+  for (FrfModel m : {FrfModel::kReceptance, FrfModel::kAccelerance}) {
+    o.model = m;
+    auto mobility = identify_frf(mob, o);
+    ASSERT_TRUE(mobility.has_value());
+    EXPECT_TRUE(has_warning(*mobility, "fitted phase suggests this is not"));
+    EXPECT_TRUE(has_warning(*mobility, "looks like mobility data"));
+  }
+}
+
+// A negative residue (a transfer FRF with the response beyond a node of the mode, or the
+// opposite sign convention for force) puts the phase near 180 deg: not a wrong shape, and it
+// leaves f_n and zeta as they are, so no phase warning.
+TEST(IdentifyFrf, NegativeResidueIsNotAWrongShape) {
+  const double fn = 20.0, z = 0.03;
+  for (FrfModel m : {FrfModel::kReceptance, FrfModel::kMobility, FrfModel::kAccelerance}) {
+    FrfRecord rec = make_record(m, fn, z, 10.0, 30.0, 0.02);
+    for (Complex& h : rec.response) h = -h;
+    IdentifyOptions o;
+    o.model = m;
+    auto id = identify_frf(rec, o);
+    ASSERT_TRUE(id.has_value());
+    EXPECT_FALSE(has_warning(*id, "fitted phase suggests")) << to_string(m);
+    EXPECT_NEAR(id->recommended.natural_frequency_hz, fn, 1e-6 * fn);  // noise-free data
+    EXPECT_NEAR(id->recommended.damping_ratio, z, 1e-6 * z);
+  }
 }
 
 TEST(IdentifyFrf, ConjugateConventionIsDetected) {

@@ -77,7 +77,10 @@ constexpr double kMinProminenceSigmas = 3.0;  // ... and 3 noise std above the h
 constexpr double kMinResonanceF = 20.0;       // then the fit must explain it (F ratio)
 constexpr double kSpikeFalseAlarm = 0.01;     // an unresolved peak: P(noise spike this high)
 constexpr std::size_t kMaxWholeTableLines = 2048;  // last look at the whole table: up to this
-constexpr double kPhaseWarningDeg = 45.0;     // |arg G| beyond this: model phase disagrees
+// |arg G| this far from 0 and from 180 deg: the model's phase disagrees with the data's. Half of
+// the 90 deg between the numerators of receptance, mobility and accelerance (THEORY.md
+// section 4), so the warning names the shape the phase is nearest to.
+constexpr double kPhaseWarningDeg = 45.0;
 constexpr double kLowCoherence = 0.6;
 
 std::string num(double v, int digits = 6) { return detail::significant(v, digits); }
@@ -658,15 +661,23 @@ namespace {
 
 using namespace detail;
 
+// How far a phase is from a real gain of either sign (0 or 180 deg), in [0, 90] deg.
+double off_real_deg(double phase_deg) {
+  const double a = std::abs(wrap_deg(phase_deg));
+  return std::min(a, 180.0 - a);
+}
+
 // A warning when the fitted phase near resonance is far from the model's (the complex gain
-// absorbs it): e.g. acceleration data fitted as receptance.
+// absorbs it): e.g. velocity data fitted as receptance. A phase near 180 deg is not one: a
+// negative residue is what a transfer FRF with the response beyond a node of the mode shows
+// (and an inverted sign convention the same), and neither changes f_n or zeta.
 void phase_warning(FrfModel model, double phase, std::vector<std::string>& warnings) {
-  if (!(std::abs(phase) > kPhaseWarningDeg)) return;
+  if (!(off_real_deg(phase) > kPhaseWarningDeg)) return;
   const std::string model_name(to_string(model));
   std::string like;
   for (FrfModel m : {FrfModel::kReceptance, FrfModel::kMobility, FrfModel::kAccelerance}) {
-    const double d = wrap_deg(numerator_phase_deg(m) - numerator_phase_deg(model) - phase);
-    if (std::abs(d) < kPhaseWarningDeg && m != model)
+    const double d = numerator_phase_deg(m) - numerator_phase_deg(model) - phase;
+    if (off_real_deg(d) < kPhaseWarningDeg && m != model)
       like = " (it looks like " + std::string(to_string(m)) + " data)";
   }
   warnings.push_back(
@@ -676,7 +687,7 @@ void phase_warning(FrfModel model, double phase, std::vector<std::string>& warni
                       : "a ") +
       model_name + " FRF: near resonance the data's phase is " + num(phase, 3) +
       " deg from the model's, which the fitted complex gain absorbs" + like +
-      "; e.g. acceleration data fitted as receptance, or an inverted sign convention");
+      "; e.g. velocity data fitted as receptance");
 }
 
 // Mean coherence over the fitted half-power band (at least the 3 nearest lines).
