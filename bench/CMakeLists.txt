@@ -27,6 +27,11 @@ target_link_libraries(bench_false_alarms PRIVATE sdofid)
 add_executable(bench_routes routes.cpp)
 target_link_libraries(bench_routes PRIVATE sdofid Threads::Threads)
 
+# The global fit of several FRFs of one pole against the summed-information CRLB (issue 21,
+# item 5).
+add_executable(bench_joint_frf joint_frf.cpp)
+target_link_libraries(bench_joint_frf PRIVATE sdofid)
+
 # Speed and memory of `sdof-id FILE --json` against pandas.read_csv, and the library's stages.
 add_executable(bench_speed speed.cpp)
 target_link_libraries(bench_speed PRIVATE sdofid nlohmann_json::nlohmann_json)
@@ -49,8 +54,9 @@ if(SDOFID_BUILD_TESTS)
   # 1 record per grid point (81 records): the bench runs (its numbers: bench/RESULTS.md).
   add_test(NAME bench_false_alarms_smoke COMMAND bench_false_alarms --reps 1)
   add_test(NAME bench_routes_smoke COMMAND bench_routes --reps 1 --threads 1)
+  add_test(NAME bench_joint_frf_smoke COMMAND bench_joint_frf --reps 3)
   set_tests_properties(bench_accuracy_smoke bench_speed_smoke bench_coverage_smoke
-                       bench_false_alarms_smoke bench_routes_smoke
+                       bench_false_alarms_smoke bench_routes_smoke bench_joint_frf_smoke
                        PROPERTIES LABELS bench TIMEOUT 300)
   if(TARGET csv_bench)
     add_test(NAME csv_bench_smoke COMMAND csv_bench --benchmark_min_time=0.01)
