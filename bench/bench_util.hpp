@@ -8,9 +8,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -351,6 +353,26 @@ inline const std::string& palette(std::size_t i) {
                                                "#7f7f7f", "#bcbd22"};
   return colors[i % colors.size()];
 }
+
+/// A bench's `--name VALUE` options (bench_routes --reps 100 --threads 2 ...); an argument
+/// without a value and unknown names are ignored, as the bench mains always did.
+class BenchArgs {
+ public:
+  BenchArgs(int argc, char** argv) {
+    for (int i = 1; i + 1 < argc; i += 2) values_[argv[i]] = argv[i + 1];
+  }
+  [[nodiscard]] std::size_t count(const std::string& name, std::size_t fallback) const {
+    const auto it = values_.find(name);
+    return it == values_.end() ? fallback : std::strtoul(it->second.c_str(), nullptr, 10);
+  }
+  [[nodiscard]] std::string text(const std::string& name, const std::string& fallback = "") const {
+    const auto it = values_.find(name);
+    return it == values_.end() ? fallback : it->second;
+  }
+
+ private:
+  std::map<std::string, std::string> values_;
+};
 
 inline bool write_file(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);

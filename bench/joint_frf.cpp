@@ -133,13 +133,9 @@ std::vector<std::string> run(const Config& c, std::size_t reps) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::size_t reps = 200;
-  std::string markdown;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--reps") reps = std::strtoul(argv[i + 1], nullptr, 10);
-    if (a == "--markdown") markdown = argv[i + 1];
-  }
+  const sdofid_bench::BenchArgs args(argc, argv);
+  const std::size_t reps = args.count("--reps", 200);
+  const std::string markdown = args.text("--markdown");
   sdofid_bench::MarkdownTable table(
       {"configuration", "joint fits", "suspect", "bias f_n / CRLB", "bias zeta / CRLB",
        "RMSE / CRLB, f_n", "RMSE / CRLB, zeta", "f_n coverage (95 % CI)",
@@ -150,11 +146,5 @@ int main(int argc, char** argv) {
   }
   const std::string out = table.str();
   std::fputs(out.c_str(), stdout);
-  if (!markdown.empty()) {
-    FILE* f = std::fopen(markdown.c_str(), "w");
-    if (f == nullptr) return 1;
-    std::fputs(out.c_str(), f);
-    std::fclose(f);
-  }
-  return 0;
+  return markdown.empty() || sdofid_bench::write_file(markdown, out) ? 0 : 1;
 }

@@ -271,15 +271,11 @@ std::string shape_rows(std::size_t reps, unsigned threads) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::size_t reps = 200;
-  unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  std::string markdown;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--reps") reps = std::strtoul(argv[i + 1], nullptr, 10);
-    if (a == "--threads") threads = static_cast<unsigned>(std::strtoul(argv[i + 1], nullptr, 10));
-    if (a == "--markdown") markdown = argv[i + 1];
-  }
+  const sdofid_bench::BenchArgs args(argc, argv);
+  const std::size_t reps = args.count("--reps", 200);
+  const auto threads = static_cast<unsigned>(
+      args.count("--threads", std::max(1u, std::thread::hardware_concurrency())));
+  const std::string markdown = args.text("--markdown");
   const std::string out = fmt("%zu records per row\n\n", reps) +
                           "### Impact route against the CRLB\n\n" + impact_rows(reps, threads) +
                           "\n### Joint fit of three responses against the joint CRLB\n\n" +

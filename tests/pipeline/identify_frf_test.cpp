@@ -432,6 +432,52 @@ TEST(IdentifyFrf, NegativeResidueIsNotAWrongShape) {
   }
 }
 
+// A receptance table of three well-separated modes (residues 1, 0.4, 0.3) with seeded complex
+// noise: the top level is the dominant mode, and `modes` lists all three, each within 4 of its
+// standard errors of the truth; a one-mode table of the same noise lists one mode.
+TEST(IdentifyFrf, EveryResonanceOfTheTableIsInModes) {
+  struct Mode { double fn, zeta, gain; };
+  const Mode truth[] = {{20.0, 0.02, 1.0}, {60.0, 0.01, 0.4}, {110.0, 0.015, 0.3}};
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, 0.01 / std::sqrt(2.0));
+    FrfRecord three, one;
+    three.source = one.source = "synthetic";
+    three.name = one.name = "H";
+    for (double f = 0.5; f < 150.0; f += 0.25) {
+      Complex h3 = 0.0;
+      for (const Mode& m : truth) h3 += m.gain * frf_shape(FrfModel::kReceptance, f / m.fn, m.zeta);
+      const Complex e(noise(rng), noise(rng));
+      three.frequency_hz.push_back(f);
+      three.response.push_back(h3 + e);
+      one.frequency_hz.push_back(f);
+      one.response.push_back(truth[0].gain * frf_shape(FrfModel::kReceptance, f / truth[0].fn, truth[0].zeta) + e);
+    }
+    IdentifyOptions o;
+    o.model = FrfModel::kReceptance;
+    auto id = identify_frf(three, o);
+    ASSERT_TRUE(id.has_value()) << id.error().message;
+    EXPECT_NEAR(id->recommended.natural_frequency_hz, truth[0].fn, 4.0 * id->recommended.natural_frequency_hz_std);
+    ASSERT_EQ(id->modes.size(), 3u) << "seed " << seed;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const ModeEstimate& m = id->modes[k];
+      EXPECT_NEAR(m.natural_frequency_hz, truth[k].fn, 4.0 * m.natural_frequency_hz_std) << k;
+      EXPECT_NEAR(m.damping_ratio, truth[k].zeta, 4.0 * m.damping_ratio_std) << k;
+      ASSERT_EQ(m.amplitude.size(), 1u);
+      EXPECT_NEAR(m.amplitude[0], truth[k].gain, 0.05 * truth[k].gain) << k;
+    }
+    auto single = identify_frf(one, o);
+    ASSERT_TRUE(single.has_value());
+    EXPECT_EQ(single->modes.size(), 1u) << "seed " << seed;
+    // A band given: that band's mode only.
+    o.band = Band{50.0, 70.0};
+    auto banded = identify_frf(three, o);
+    ASSERT_TRUE(banded.has_value());
+    ASSERT_EQ(banded->modes.size(), 1u);
+    EXPECT_NEAR(banded->modes[0].natural_frequency_hz, truth[1].fn, 4.0 * banded->modes[0].natural_frequency_hz_std);
+  }
+}
+
 TEST(IdentifyFrf, ConjugateConventionIsDetected) {
   const double fn = 20.0, z = 0.03;
   FrfRecord rec = make_record(FrfModel::kReceptance, fn, z, 10.0, 30.0, 0.05);

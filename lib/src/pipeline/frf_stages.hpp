@@ -84,6 +84,13 @@ struct FrfFitStage {
 
 Expected<FrfLines> frf_lines(const FrfRecord& frf, const IdentifyOptions& options);
 Expected<FrfBand> frf_band(const FrfLines& lines, const IdentifyOptions& options, AutoBand how);
+/// The bands (Hz) of the FRF's other resonances, most prominent first, at most `max_bands`:
+/// every peak of |H| outside `skip` whose prominence is at least kOtherModeProminence of the
+/// largest peak's and kSignificantSigmas noise std, each with the band the automatic band
+/// would give it (band_around_peak: +- 4 half-power widths, cut at the other peaks). Issue 21
+/// item 6: every mode of a record.
+std::vector<Band> other_peak_bands(const FrfRecord& frf, const IdentifyOptions& options,
+                                   const Band& skip, std::size_t max_bands);
 /// Errors with `band_suspect` set when |H| is largest at the band's edge.
 Expected<FrfStart> frf_start(const FrfLines& lines, const FrfBand& band,
                              const IdentifyOptions& options, Identification& id,

@@ -189,6 +189,11 @@ constexpr std::size_t kMinResidualLines = 12;  // residual terms (4 more paramet
 constexpr double kAlternateStartRatio = 2.0;   // the 5-line average's width 2x off: fit from it too
 constexpr double kSignificantProminence = 0.1; // another peak counts with 10 % of the prominence
 constexpr double kSignificantSigmas = 6.0;     // ... or 6 noise std (noise alone: 2e-9)
+// Another resonance of the table is looked at when its peak rises 1 % of the largest peak's
+// prominence (and kSignificantSigmas noise std) above its bases: a mode 40 dB below the
+// dominant one is still one a user would name; the fit of its band then decides (resonance
+// test, status).
+constexpr double kOtherModeProminence = 0.01;
 constexpr double kZetaLowerBound = 1.01e-8;    // the fit's bound on zeta (1e-8) and 1 % above
 constexpr double kPhaseCheckRSquared = 0.5;    // the phase is judged only on a fit that explains
 
@@ -386,6 +391,36 @@ Expected<FrfBand> frf_band(const FrfLines& lines, const IdentifyOptions& options
                       "the resonance's band holds only " + std::to_string(b.size()) + " lines",
                       frf.source);
   return b;
+}
+
+std::vector<Band> other_peak_bands(const FrfRecord& frf, const IdentifyOptions& options,
+                                   const Band& skip, std::size_t max_bands) {
+  const Expected<FrfLines> lines = frf_lines(frf, options);
+  if (!lines) return {};
+  const Expected<std::pair<std::size_t, std::size_t>> range = candidate_lines(*lines, options);
+  if (!range) return {};
+  const auto [first, last] = *range;
+  const std::vector<double>& mag = lines->magnitude;
+  const double sigma = noise_std(frf, mag, first, last);
+  std::vector<ProminentPeak> peaks = prominent_peaks(mag, first, last);
+  double top = 0.0;
+  for (const ProminentPeak& p : peaks) top = std::max(top, p.prominence);
+  const double significant = std::max(kOtherModeProminence * top, kSignificantSigmas * sigma);
+  std::vector<ProminentPeak> others;
+  for (const ProminentPeak& p : peaks) {
+    const double f = frf.frequency_hz[p.line];
+    if (p.prominence >= significant && (f < skip.low_hz || f > skip.high_hz)) others.push_back(p);
+  }
+  std::sort(others.begin(), others.end(),
+            [](const ProminentPeak& a, const ProminentPeak& b) { return a.prominence > b.prominence; });
+  if (others.size() > max_bands) others.resize(max_bands);
+  std::vector<Band> bands;
+  for (const ProminentPeak& p : others) {
+    const auto [b_first, b_last] = band_around_peak(*lines, mag, peaks, p, first, last, sigma);
+    if (b_last - b_first >= kMinFrfLines)
+      bands.push_back(Band{frf.frequency_hz[b_first], frf.frequency_hz[b_last - 1]});
+  }
+  return bands;
 }
 
 namespace {

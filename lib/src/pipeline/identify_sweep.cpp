@@ -22,6 +22,7 @@
 
 #include "output/format.hpp"
 #include "pipeline/check_options.hpp"
+#include "pipeline/modes.hpp"
 #include "sdofid/pipeline/identify.hpp"
 #include "sdofid/pipeline/qualify.hpp"
 #include "sdofid/dsp/spectrum.hpp"
@@ -512,8 +513,10 @@ Expected<Identification> identify_sweep(const TimeRecord& record, std::size_t in
     IdentifyOptions resolved = options;
     resolved.model = options.model.value_or(FrfModel::kReceptance);
     auto id = identify_sweep_impl(record, input, output, frequency_domain, resolved);
-    if (id) id->model_source = options.model ? ModelSource::kOption : ModelSource::kDefault;
-    if (id) qualify(*id);  // the status rules (pipeline/qualify.cpp)
+    if (!id) return id;
+    id->model_source = options.model ? ModelSource::kOption : ModelSource::kDefault;
+    id->modes = {detail::mode_of(id->recommended)};  // the one mode a sweep's fit holds
+    qualify(*id);  // the status rules (pipeline/qualify.cpp)
     return id;
   } catch (const std::exception& e) {
     return make_error(ErrorCode::kInternal, std::string("identify_sweep failed: ") + e.what(),

@@ -10,6 +10,7 @@
 
 #include "output/format.hpp"
 #include "pipeline/check_options.hpp"
+#include "pipeline/frf_stages.hpp"
 #include "pipeline/frf_route.hpp"
 #include "pipeline/modes.hpp"
 #include "sdofid/pipeline/identify.hpp"
@@ -162,12 +163,55 @@ Expected<Identification> identify_frf_resolved(const FrfRecord& frf,
   return choose_by_criterion(frf, options);
 }
 
+// Other resonances are fitted in their own bands, at most this many: a table of 1001 lines
+// over a free-free beam shows 6 (../shared/real_records/README.md, B4), and each costs a fit.
+constexpr std::size_t kMaxOtherModes = 12;
+// Two fits of one resonance: poles within 5 % (identify_frfs' grouping rule).
+constexpr double kSameModeRelative = 0.05;
+
+// The identified mode with its residue magnitude in the FRF's units.
+ModeEstimate fitted_mode(const Estimate& e) {
+  ModeEstimate m = detail::mode_of(e);
+  const double g = std::hypot(detail::number_of(e, "gain_re"), detail::number_of(e, "gain_im"));
+  if (std::isfinite(g)) m.amplitude = {g};
+  return m;
+}
+
+bool listed(const std::vector<ModeEstimate>& modes, double fn) {
+  return std::any_of(modes.begin(), modes.end(), [&](const ModeEstimate& m) {
+    return std::abs(m.natural_frequency_hz - fn) <= kSameModeRelative * std::min(m.natural_frequency_hz, fn);
+  });
+}
+
+// `modes` (issue 21, item 6): the identified mode, and, when no band was given, every other
+// resonance of the table fitted in its own band with the shape chosen for the top level; one
+// counts when its fit passes the resonance test with status ok and its pole lies in its band.
+void list_modes(const FrfRecord& frf, const IdentifyOptions& options, Identification& id) {
+  id.modes = {fitted_mode(id.recommended)};
+  if (options.band || !id.band) return;
+  IdentifyOptions in_band = options;
+  in_band.model = parse_frf_model(id.model);
+  for (const Band& b : detail::other_peak_bands(frf, options, *id.band, kMaxOtherModes)) {
+    in_band.band = b;
+    auto other = identify_frf_resolved(frf, in_band);
+    if (!other || !other->recommended.valid) continue;
+    qualify(*other);
+    const double fn = other->recommended.natural_frequency_hz;
+    if (other->status != Status::kOk || !(fn >= b.low_hz && fn <= b.high_hz) || listed(id.modes, fn))
+      continue;
+    id.modes.push_back(fitted_mode(other->recommended));
+  }
+  detail::sort_by_frequency(id.modes);
+}
+
 }  // namespace
 
 Expected<Identification> identify_frf(const FrfRecord& frf, const IdentifyOptions& options) {
   if (auto ok = detail::check_options(options, frf); !ok) return std::unexpected(ok.error());
   auto id = identify_frf_resolved(frf, options);
-  if (id) qualify(*id);  // the status rules (pipeline/qualify.cpp)
+  if (!id) return id;
+  list_modes(frf, options, *id);
+  qualify(*id);  // the status rules (pipeline/qualify.cpp)
   return id;
 }
 
