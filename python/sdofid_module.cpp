@@ -442,7 +442,9 @@ void bind_identification(py::module_& m) {
             if (!id.physical) return py::none();
             return py::dict(
                 "stiffness_n_per_m"_a = id.physical->stiffness_n_per_m,
+                "stiffness_n_per_m_std"_a = id.physical->stiffness_std_n_per_m,
                 "damping_n_s_per_m"_a = id.physical->damping_n_s_per_m,
+                "damping_n_s_per_m_std"_a = id.physical->damping_std_n_s_per_m,
                 "critical_damping_n_s_per_m"_a = id.physical->critical_damping_n_s_per_m);
           },
           "k in N/m, c and c_c in N s/m (with mass_kg), else None")

@@ -36,7 +36,7 @@ extern "C" {
 #endif
 
 /* Layout version of sdofid_options and sdofid_result; compare with sdofid_abi_version(). */
-#define SDOFID_ABI_VERSION 2 /* 2: sdofid_result.status */
+#define SDOFID_ABI_VERSION 3 /* 2: sdofid_result.status; 3: the standard errors of k and c */
 
 /* Return codes (the sdof-id exit codes). */
 #define SDOFID_OK 0
@@ -129,6 +129,8 @@ typedef struct sdofid_result {
   double estimates; /* number of estimators that ran (each one is in the JSON) */
   double warnings;  /* number of warnings (their text is in the JSON) */
   double status;    /* SDOFID_STATUS_OK or SDOFID_STATUS_SUSPECT (then the call returns 6) */
+  double stiffness_n_per_m_std; /* standard errors of k and c (delta method from those of f_n */
+  double damping_n_s_per_m_std; /* and zeta); NaN without a mass or a standard error */
 } sdofid_result;
 
 /* The library version ("0.1.0") and SDOFID_ABI_VERSION of the library loaded. */

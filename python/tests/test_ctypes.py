@@ -25,10 +25,11 @@ RESULT_FIELDS = (
     "natural_frequency_hz natural_frequency_hz_std damping_ratio damping_ratio_std "
     "damped_frequency_hz converged valid r_squared nrmse residual_rms iterations window_start_s "
     "window_end_s band_low_hz band_high_hz sample_rate_hz samples samples_used stiffness_n_per_m "
-    "damping_n_s_per_m critical_damping_n_s_per_m kind method estimates warnings status").split()
+    "damping_n_s_per_m critical_damping_n_s_per_m kind method estimates warnings status "
+    "stiffness_n_per_m_std damping_n_s_per_m_std").split()
 
 
-class Result(ctypes.Structure):  # sdofid_result: 25 doubles
+class Result(ctypes.Structure):  # sdofid_result: 28 doubles
     _fields_ = [(n, ctypes.c_double) for n in RESULT_FIELDS]
 
 
@@ -58,7 +59,7 @@ class CtypesTest(unittest.TestCase):
         return rc, r
 
     def test_decay(self):
-        self.assertEqual(self.lib.sdofid_abi_version(), 2)
+        self.assertEqual(self.lib.sdofid_abi_version(), 3)
         self.assertTrue(self.lib.sdofid_version().decode())
         fs, fn, zeta = 500.0, 9.0, 0.03
         t = np.arange(1500) / fs
@@ -77,9 +78,14 @@ class CtypesTest(unittest.TestCase):
         self.assertEqual(r.samples, x.size)
         k = 2.0 * (2 * math.pi * r.natural_frequency_hz) ** 2
         self.assertAlmostEqual(r.stiffness_n_per_m, k, delta=1e-9 * k)
+        s_k = 2.0 * r.stiffness_n_per_m * r.natural_frequency_hz_std / r.natural_frequency_hz
+        self.assertAlmostEqual(r.stiffness_n_per_m_std, s_k, delta=1e-9 * s_k)
+        self.assertTrue(r.damping_n_s_per_m_std > 0)
         j = json.loads(self.lib.sdofid_last_json())
         self.assertEqual(j["natural_frequency_hz"], r.natural_frequency_hz)
         self.assertEqual(j["damping_ratio_std"], r.damping_ratio_std)
+        self.assertEqual(j["stiffness_n_per_m_std"], r.stiffness_n_per_m_std)
+        self.assertEqual(j["damping_n_s_per_m_std"], r.damping_n_s_per_m_std)
         self.assertEqual(len(j["estimates"]), r.estimates)
         self.assertEqual(self.lib.sdofid_last_error(), b"")
 

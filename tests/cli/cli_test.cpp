@@ -1,6 +1,8 @@
 // End-to-end tests of the sdof-id command line: output contract, exit codes, real records.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
@@ -59,6 +61,16 @@ TEST(Cli, MassGivesStiffnessAndDamping) {
   EXPECT_NEAR(fn, 40.0, 0.2);
   EXPECT_NEAR(j["stiffness_n_per_m"].get<double>(), 12.5 * wn * wn, 1e-6 * 12.5 * wn * wn);
   EXPECT_NEAR(j["damping_n_s_per_m"].get<double>(), 2 * zeta * 12.5 * wn, 1e-6 * 2 * zeta * 12.5 * wn);
+  // Their standard errors by the delta method from those of f_n and zeta.
+  const double sf = j["natural_frequency_hz_std"], sz = j["damping_ratio_std"];
+  const double k = j["stiffness_n_per_m"], c = j["damping_n_s_per_m"];
+  EXPECT_NEAR(j["stiffness_n_per_m_std"].get<double>(), 2 * k * sf / fn, 1e-9 * k);
+  EXPECT_NEAR(j["damping_n_s_per_m_std"].get<double>(),
+              c * std::hypot(sf / fn, sz / zeta), 1e-6 * c * std::hypot(sf / fn, sz / zeta));
+  const CliRun text = run_cli({shared("cases/decay_no_time_col.csv"), "--fs", "2048", "--mass", "12.5"});
+  EXPECT_NE(text.out.find(" N/m  (mass 12.5 kg)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("stiffness          k    = "), std::string::npos);
+  EXPECT_NE(text.out.substr(text.out.find("stiffness")).find(" +- "), std::string::npos) << text.out;
 }
 
 // Real records (../shared/real_records/README.md).

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <string>
+#include <tuple>
 
 namespace sdofid {
 namespace {
@@ -90,3 +92,31 @@ TEST(Oscillator, NumeratorPowerIsTheLowFrequencySlope) {
 
 }  // namespace
 }  // namespace sdofid
+
+// The standard errors of k and c (delta method, PhysicalParameters) against the scatter of k
+// and c over a seeded Monte Carlo of independent normal f_n and zeta: within 3 % (20 000
+// draws give the sample std to about 0.5 %; the first-order approximation errs by about
+// (s_f / f_n)^2 here).
+TEST(PhysicalParameters, StandardErrorsMatchTheScatterOfKAndC) {
+  for (const auto& [f, sf, z, sz] : {std::tuple{12.0, 0.05, 0.02, 0.001},
+                                     std::tuple{250.0, 2.0, 0.003, 0.0004},
+                                     std::tuple{3.0, 0.01, 0.2, 0.02}}) {
+    const double m = 1.7;
+    const auto p = sdofid::physical_parameters(m, f, z, sf, sz);
+    std::mt19937_64 rng(42);
+    std::normal_distribution<double> nf(f, sf), nz(z, sz);
+    double sk = 0, sk2 = 0, sc = 0, sc2 = 0;
+    constexpr int kDraws = 20000;
+    for (int i = 0; i < kDraws; ++i) {
+      const auto q = sdofid::physical_parameters(m, nf(rng), nz(rng));
+      sk += q.stiffness_n_per_m, sk2 += q.stiffness_n_per_m * q.stiffness_n_per_m;
+      sc += q.damping_n_s_per_m, sc2 += q.damping_n_s_per_m * q.damping_n_s_per_m;
+    }
+    const double std_k = std::sqrt(sk2 / kDraws - (sk / kDraws) * (sk / kDraws));
+    const double std_c = std::sqrt(sc2 / kDraws - (sc / kDraws) * (sc / kDraws));
+    EXPECT_NEAR(p.stiffness_std_n_per_m / std_k, 1.0, 0.03) << f;
+    EXPECT_NEAR(p.damping_std_n_s_per_m / std_c, 1.0, 0.03) << f;
+  }
+  EXPECT_TRUE(std::isnan(sdofid::physical_parameters(1.0, 10.0, 0.01, NAN, 0.001).stiffness_std_n_per_m));
+  EXPECT_TRUE(std::isnan(sdofid::physical_parameters(1.0, 10.0, 0.01).damping_std_n_s_per_m));
+}

@@ -33,7 +33,7 @@ using sdofid::Identification;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // reset() treats the result as an array of doubles, and FFIs map it as one.
-static_assert(sizeof(sdofid_result) == 26 * sizeof(double), "sdofid_result is 26 doubles");
+static_assert(sizeof(sdofid_result) == 28 * sizeof(double), "sdofid_result is 28 doubles");
 static_assert(sizeof(sdofid_options) == 4 * sizeof(double) + 6 * sizeof(int32_t));
 
 // The last call's message and JSON, per thread.
@@ -98,6 +98,8 @@ void fill(const Identification& id, sdofid_result* out) {
   out->stiffness_n_per_m = id.physical ? id.physical->stiffness_n_per_m : kNaN;
   out->damping_n_s_per_m = id.physical ? id.physical->damping_n_s_per_m : kNaN;
   out->critical_damping_n_s_per_m = id.physical ? id.physical->critical_damping_n_s_per_m : kNaN;
+  out->stiffness_n_per_m_std = id.physical ? id.physical->stiffness_std_n_per_m : kNaN;
+  out->damping_n_s_per_m_std = id.physical ? id.physical->damping_std_n_s_per_m : kNaN;
   out->kind = kind_code(id.kind);
   out->method = method_code(r.method);
   out->estimates = static_cast<double>(id.estimates.size());

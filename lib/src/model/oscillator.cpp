@@ -29,6 +29,18 @@ PhysicalParameters physical_parameters(double mass_kg, double natural_frequency_
   return p;
 }
 
+PhysicalParameters physical_parameters(double mass_kg, double natural_frequency_hz,
+                                       double damping_ratio, double natural_frequency_hz_std,
+                                       double damping_ratio_std) noexcept {
+  PhysicalParameters p = physical_parameters(mass_kg, natural_frequency_hz, damping_ratio);
+  const double f = natural_frequency_hz, z = damping_ratio;
+  const double sf = natural_frequency_hz_std, sz = damping_ratio_std;
+  // Delta method (PhysicalParameters): dk/df = 2 k / f; dc/df = 4 pi m zeta, dc/dzeta = 4 pi m f.
+  p.stiffness_std_n_per_m = 2.0 * p.stiffness_n_per_m * sf / f;
+  p.damping_std_n_s_per_m = 2.0 * kTwoPi * mass_kg * std::hypot(f * sz, z * sf);
+  return p;
+}
+
 namespace {
 
 // 1/(2k)! and 1/(2k+1)! for the power series of C and S near q t^2 = 0.

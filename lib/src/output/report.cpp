@@ -270,7 +270,9 @@ std::string to_json(const Identification& id, int indent) {
   if (id.mass_kg) j["mass_kg"] = num(*id.mass_kg);
   if (id.physical) {
     j["stiffness_n_per_m"] = num(id.physical->stiffness_n_per_m);
+    j["stiffness_n_per_m_std"] = num(id.physical->stiffness_std_n_per_m);
     j["damping_n_s_per_m"] = num(id.physical->damping_n_s_per_m);
+    j["damping_n_s_per_m_std"] = num(id.physical->damping_std_n_s_per_m);
     j["critical_damping_n_s_per_m"] = num(id.physical->critical_damping_n_s_per_m);
   }
   if (id.kind == "free_decay") j["damping_model"] = damping_model_name(id.damping_model);
@@ -304,9 +306,11 @@ std::string format_report(const Identification& id) {
          fmt("%.2g", r.damping_ratio_std) + "\n";
   out += "  damped frequency   f_d  = " + fmt("%.6g", r.damped_frequency_hz) + " Hz\n";
   if (id.physical) {
-    out += "  stiffness          k    = " + fmt("%.6g", id.physical->stiffness_n_per_m) + " N/m  (mass " +
-           fmt("%g", *id.mass_kg) + " kg)\n";
-    out += "  damping coeff.     c    = " + fmt("%.6g", id.physical->damping_n_s_per_m) + " N s/m\n";
+    out += "  stiffness          k    = " + fmt("%.6g", id.physical->stiffness_n_per_m) + " +- " +
+           fmt("%.2g", id.physical->stiffness_std_n_per_m) + " N/m  (mass " + fmt("%g", *id.mass_kg) +
+           " kg)\n";
+    out += "  damping coeff.     c    = " + fmt("%.6g", id.physical->damping_n_s_per_m) + " +- " +
+           fmt("%.2g", id.physical->damping_std_n_s_per_m) + " N s/m\n";
   }
   out += "  recommended: " + r.method + "\n";
   if (!id.model.empty()) out += "  model: " + model_text(id) + "\n";

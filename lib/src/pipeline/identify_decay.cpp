@@ -1099,7 +1099,8 @@ void fit_outputs(Identification& id, const DecayFitResult& f, const Estimate& fi
   }
   id.fit = detail::fit_quality(f);
   if (opt.mass_kg) {
-    id.physical = physical_parameters(*opt.mass_kg, f.mode.natural_frequency_hz, f.mode.damping_ratio);
+    id.physical = physical_parameters(*opt.mass_kg, f.mode.natural_frequency_hz, f.mode.damping_ratio,
+                                      f.mode.natural_frequency_hz_std, f.mode.damping_ratio_std);
   }
   if (opt.keep_curves) {
     id.curves.x.assign(w.t.begin(), w.t.end());

@@ -892,7 +892,9 @@ Expected<Identification> identify_frf_in(const FrfRecord& frf, const IdentifyOpt
   id.recommended = *rec;
   if (options.mass_kg && std::isfinite(id.recommended.natural_frequency_hz))
     id.physical = physical_parameters(*options.mass_kg, id.recommended.natural_frequency_hz,
-                                      id.recommended.damping_ratio);
+                                      id.recommended.damping_ratio,
+                                      id.recommended.natural_frequency_hz_std,
+                                      id.recommended.damping_ratio_std);
   if (options.keep_curves) frf_curves(*lines, *band, st, id.curves);
   id.report = frf_report(frf, id, *start, st, band->size());
   return id;

@@ -190,7 +190,9 @@ Expected<Identification> identify_impact(const TimeRecord& rec, const RecordPlan
   }
   if (opt.mass_kg) {
     id.physical = physical_parameters(*opt.mass_kg, id.recommended.natural_frequency_hz,
-                                      id.recommended.damping_ratio);
+                                      id.recommended.damping_ratio,
+                                      id.recommended.natural_frequency_hz_std,
+                                      id.recommended.damping_ratio_std);
   }
   id.report = "impact (" + rec.channels[force].name + " -> " + id.channel + "): f_n = " +
               num(id.recommended.natural_frequency_hz, 6) + " Hz, zeta = " +

@@ -240,7 +240,8 @@ Expected<Identification> identify_responses(const TimeRecord& rec, const RecordP
   id.fit.parameters = joint->parameters;
   for (auto& w : disagreements(id.channels)) warnings.push_back(std::move(w));
   if (opt.mass_kg) {
-    id.physical = physical_parameters(*opt.mass_kg, je.natural_frequency_hz, je.damping_ratio);
+    id.physical = physical_parameters(*opt.mass_kg, je.natural_frequency_hz, je.damping_ratio,
+                                      je.natural_frequency_hz_std, je.damping_ratio_std);
   }
   id.warnings = std::move(warnings);
   id.report = "joint free decay of " + names + ": f_n = " + num(je.natural_frequency_hz, 6) +

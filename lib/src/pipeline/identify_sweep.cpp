@@ -416,7 +416,8 @@ void recommend_time_fit(const TimeRecord& record, const SweepFrfRoute& route,
   id.band = options.band ? *options.band : route.excited;
   id.physical.reset();
   if (options.mass_kg) {
-    id.physical = physical_parameters(*options.mass_kg, te.natural_frequency_hz, te.damping_ratio);
+    id.physical = physical_parameters(*options.mass_kg, te.natural_frequency_hz, te.damping_ratio,
+                                      te.natural_frequency_hz_std, te.damping_ratio_std);
   }
   if (options.keep_curves) {
     id.curves = Curves{};

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <limits>
+
 #include <complex>
 #include <optional>
 #include <string_view>
@@ -25,9 +27,22 @@ struct PhysicalParameters {
   double stiffness_n_per_m = 0.0;
   double damping_n_s_per_m = 0.0;
   double critical_damping_n_s_per_m = 0.0;  ///< c_c = 2 sqrt(m k) (eq. 29)
+  /// Standard errors of k and c propagated from those of f_n and zeta by the delta method
+  /// (first-order Taylor, the mass exact, the f_n-zeta correlation neglected):
+  ///   k = m (2 pi f_n)^2          ->  s_k = 2 k s_f / f_n
+  ///   c = 4 pi m zeta f_n         ->  s_c = 4 pi m sqrt(f_n^2 s_zeta^2 + zeta^2 s_f^2)
+  /// NaN when a standard error of f_n or zeta is unknown (NaN).
+  double stiffness_std_n_per_m = std::numeric_limits<double>::quiet_NaN();
+  double damping_std_n_s_per_m = std::numeric_limits<double>::quiet_NaN();
 };
 [[nodiscard]] PhysicalParameters physical_parameters(double mass_kg, double natural_frequency_hz,
                                                      double damping_ratio) noexcept;
+/// physical_parameters with the standard errors of k and c (PhysicalParameters, delta method)
+/// from the standard errors of f_n and zeta.
+[[nodiscard]] PhysicalParameters physical_parameters(double mass_kg, double natural_frequency_hz,
+                                                     double damping_ratio,
+                                                     double natural_frequency_hz_std,
+                                                     double damping_ratio_std) noexcept;
 
 /// The two basis functions of the free response, valid for every zeta >= 0
 /// (THEORY.md section 2, eqs. 45, 60, 64), and their derivatives:
