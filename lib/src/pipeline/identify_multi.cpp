@@ -127,6 +127,12 @@ std::vector<ColumnBelief> column_beliefs(const RecordPlan& plan) {
   return out;
 }
 
+// k and c of an estimate, with their standard errors (PhysicalParameters, delta method).
+static PhysicalParameters physical_of(double mass_kg, const Estimate& e) {
+  return physical_parameters(mass_kg, e.natural_frequency_hz, e.damping_ratio,
+                             e.natural_frequency_hz_std, e.damping_ratio_std);
+}
+
 Expected<Identification> identify_responses(const TimeRecord& rec, const RecordPlan& plan,
                                             const IdentifyOptions& opt) {
   std::vector<Own> own;
@@ -240,8 +246,7 @@ Expected<Identification> identify_responses(const TimeRecord& rec, const RecordP
   id.fit.parameters = joint->parameters;
   for (auto& w : disagreements(id.channels)) warnings.push_back(std::move(w));
   if (opt.mass_kg) {
-    id.physical = physical_parameters(*opt.mass_kg, je.natural_frequency_hz, je.damping_ratio,
-                                      je.natural_frequency_hz_std, je.damping_ratio_std);
+    id.physical = physical_of(*opt.mass_kg, je);
   }
   id.warnings = std::move(warnings);
   id.report = "joint free decay of " + names + ": f_n = " + num(je.natural_frequency_hz, 6) +
