@@ -74,6 +74,18 @@ TEST(Cli, MassGivesStiffnessAndDamping) {
   EXPECT_NE(text.out.substr(text.out.find("stiffness")).find(" +- "), std::string::npos) << text.out;
 }
 
+// The global fit of several FRFs (identify_frfs) gives k and c with their standard errors too.
+TEST(Cli, MassOnSeveralFrfsGivesTheStandardErrorsOfKAndC) {
+  const CliRun r = run_cli({shared("field_cases/multi_frf_table_01.csv"), "--mass", "0.5", "--json"});
+  const json j = parse_one(r);
+  ASSERT_TRUE(j.contains("stiffness_n_per_m_std")) << r.out;
+  const double fn = j["natural_frequency_hz"], sf = j["natural_frequency_hz_std"];
+  const double k = j["stiffness_n_per_m"];
+  ASSERT_TRUE(std::isfinite(sf) && sf > 0.0) << r.out;
+  EXPECT_NEAR(j["stiffness_n_per_m_std"].get<double>(), 2 * k * sf / fn, 1e-9 * k);
+  EXPECT_GT(j["damping_n_s_per_m_std"].get<double>(), 0.0);
+}
+
 // Real records (../shared/real_records/README.md).
 TEST(Cli, RealImpactTestVtbCase1) {
   const CliRun r = run_cli({shared("real_records/free_decay/vtb_case1_impact_timeseries.csv"),

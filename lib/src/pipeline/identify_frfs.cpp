@@ -444,7 +444,10 @@ Expected<Identification> identify_frfs(std::span<const FrfRecord> frfs, const Id
   id.channel = names;
   if (!options.keep_curves) id.curves = Curves{};
   if (options.mass_kg)
-    id.physical = physical_parameters(*options.mass_kg, id.recommended.natural_frequency_hz, id.recommended.damping_ratio);
+    id.physical = physical_parameters(*options.mass_kg, id.recommended.natural_frequency_hz,
+                                      id.recommended.damping_ratio,
+                                      id.recommended.natural_frequency_hz_std,
+                                      id.recommended.damping_ratio_std);
   id.warnings = std::move(warnings);
   if (id.recommended.method == "joint_frf_fit") {
     id.report = "global fit of " + std::to_string(own.size()) + " FRFs (" + names + "): f_n = " +
