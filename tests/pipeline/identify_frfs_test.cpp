@@ -177,5 +177,29 @@ TEST(IdentifyFrfs, TwoModesEachFromTheFrfsThatShowIt) {
   EXPECT_TRUE(has_warning(*id, "hold 2 modes"));
 }
 
+TEST(IdentifyFrfs, AModeNoFrfIsDominatedByIsFoundToo) {
+  // Three FRFs dominated by the 60 Hz mode, with a 150 Hz mode at a fifth of its residue in
+  // each (its peak a third of the dominant one's): both modes, each with a residue per FRF; the
+  // top level is the mode every FRF has as its most prominent.
+  MultiFrfTest t;
+  t.f_max_hz = 250.0;
+  t.lines = 1001;
+  const double z1 = 0.01, z2 = 0.006;
+  const double p1 = 1.0 / (2.0 * z1);
+  t.channels = {{60.0, z1, 1.0, 0.005 * p1, 150.0, z2, 0.2},
+                {60.0, z1, -0.8, 0.005 * p1, 150.0, z2, 0.15},
+                {60.0, z1, 0.6, 0.005 * p1, 150.0, z2, -0.12}};
+  const auto id = identify_frfs(testing::multi_frf_records(t));
+  ASSERT_TRUE(id.has_value()) << id.error().message;
+  ASSERT_EQ(id->modes.size(), 2u);
+  const double truth_f[] = {60.0, 150.0}, truth_z[] = {z1, z2};
+  for (std::size_t m = 0; m < 2; ++m) {
+    EXPECT_LT(std::abs(id->modes[m].natural_frequency_hz - truth_f[m]), 4.0 * id->modes[m].natural_frequency_hz_std) << m;
+    EXPECT_LT(std::abs(id->modes[m].damping_ratio - truth_z[m]), 4.0 * id->modes[m].damping_ratio_std) << m;
+    EXPECT_EQ(id->modes[m].residue.size(), 3u);
+  }
+  EXPECT_NEAR(id->recommended.natural_frequency_hz, 60.0, 4.0 * id->recommended.natural_frequency_hz_std);
+}
+
 }  // namespace
 }  // namespace sdofid

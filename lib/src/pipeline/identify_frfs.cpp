@@ -191,6 +191,7 @@ struct ModeGroup {
   std::vector<Complex> residue;      // per FRF of the record (NaN: not in the global fit)
   FitQuality fit;
   bool suspect = false;              // the members disagree with one shared pole
+  bool dominant_somewhere = true;    // some FRF's own dominant mode (not only a seeded one)
   std::vector<std::string> warnings;
 };
 
@@ -275,9 +276,63 @@ bool same_mode(const Identification& a, const Identification& b) {
   return std::abs(fa - fb) <= kSameModeRelative * std::min(fa, fb);
 }
 
-// The modes: the FRFs' dominant modes grouped by frequency; each group gains the FRFs whose
-// dominant mode is another, fitted in the band of the group's best-determined member (`extra`
-// holds those identifications; std::deque keeps them in place).
+// The band a mode of an FRF's `modes` is identified in again: +- 4 half-power widths (the
+// automatic band's, identify_frf.cpp), at least +- 15 lines, and at most half way to the FRF's
+// next listed mode on either side.
+constexpr double kModeBandHalfWidths = 4.0;
+constexpr double kModeBandMinLines = 15.0;
+
+Band band_of_mode(const FrfRecord& frf, const std::vector<ModeEstimate>& modes, const ModeEstimate& m) {
+  const double fn = m.natural_frequency_hz;
+  const double spacing = (frf.frequency_hz.back() - frf.frequency_hz.front()) /
+                         static_cast<double>(std::max<std::size_t>(1, frf.frequency_hz.size() - 1));
+  const double half = std::max(kModeBandHalfWidths * 2.0 * m.damping_ratio * fn, kModeBandMinLines * spacing);
+  Band b{fn - half, fn + half};
+  for (const ModeEstimate& q : modes) {
+    const double fq = q.natural_frequency_hz;
+    if (fq < fn) b.low_hz = std::max(b.low_hz, 0.5 * (fq + fn));
+    if (fq > fn) b.high_hz = std::min(b.high_hz, 0.5 * (fq + fn));
+  }
+  return b;
+}
+
+// Modes that are no FRF's dominant one (each FRF's other resonances, its `modes`) seed groups
+// of their own, identified again in a band around the mode (issue 21 item 6: every mode).
+void seed_other_modes(std::span<const FrfRecord> frfs, const IdentifyOptions& opt, const std::vector<Own>& own,
+                      std::deque<Own>& extra, std::vector<ModeGroup>& groups) {
+  for (const Own& o : own) {
+    for (const ModeEstimate& m : o.id.modes) {
+      const auto near = [&](double f) {
+        return std::abs(f - m.natural_frequency_hz) <= kSameModeRelative * std::min(f, m.natural_frequency_hz);
+      };
+      if (std::any_of(groups.begin(), groups.end(), [&](const ModeGroup& g) {
+            return near(g.rep->id.recommended.natural_frequency_hz);
+          }))
+        continue;
+      IdentifyOptions in_band = opt;
+      in_band.band = band_of_mode(frfs[o.index], o.id.modes, m);
+      if (!in_band.model) in_band.model = parse_frf_model(o.id.model);
+      auto id = identify_frf(frfs[o.index], in_band);
+      if (!id || id->status != Status::kOk) continue;
+      id->channel = o.id.channel;
+      id->model_source = o.id.model_source;
+      if (!near(id->recommended.natural_frequency_hz)) continue;
+      extra.push_back({o.index, std::move(*id)});
+      groups.push_back({});
+      groups.back().rep = &extra.back();
+      groups.back().members.push_back(&extra.back());
+      groups.back().dominant_somewhere = false;
+    }
+  }
+}
+
+bool has_member_of(const ModeGroup& g, std::size_t index) {
+  return std::any_of(g.members.begin(), g.members.end(), [&](const Own* m) { return m->index == index; });
+}
+
+// The modes: the FRFs' dominant modes grouped by frequency, then their other resonances; each
+// group gains the FRFs it has no member of, fitted in the band of the group's best-determined
+// member (`extra` holds those identifications; std::deque keeps them in place).
 std::vector<ModeGroup> mode_groups(std::span<const FrfRecord> frfs, const IdentifyOptions& opt,
                                    const std::vector<Own>& own, std::deque<Own>& extra) {
   std::vector<ModeGroup> groups;
@@ -291,10 +346,11 @@ std::vector<ModeGroup> mode_groups(std::span<const FrfRecord> frfs, const Identi
     it->members.push_back(&o);
     if (detail::relative_error(o.id.recommended) < detail::relative_error(it->rep->id.recommended)) it->rep = &o;
   }
+  seed_other_modes(frfs, opt, own, extra, groups);
   if (groups.size() < 2) return groups;
   for (ModeGroup& g : groups) {
     for (const Own& o : own) {
-      if (std::find(g.members.begin(), g.members.end(), &o) != g.members.end() || !g.rep->id.band) continue;
+      if (has_member_of(g, o.index) || !g.rep->id.band) continue;
       IdentifyOptions in_band = opt;
       in_band.band = g.rep->id.band;
       if (!in_band.model) in_band.model = parse_frf_model(o.id.model);
@@ -310,7 +366,8 @@ std::vector<ModeGroup> mode_groups(std::span<const FrfRecord> frfs, const Identi
 }
 
 // A mode's share of the record: over the FRFs, its peak |G shape(1)| over the FRF's largest
-// mode peak (each FRF counts its dominant mode 1); the top level is the group of the largest.
+// mode peak (each FRF counts its dominant mode 1); the top level is the group of the largest
+// among the modes that are some FRF's own dominant one (the most prominent peak of |H|).
 std::size_t dominant_group(const std::vector<ModeGroup>& groups, std::span<const FrfRecord> frfs,
                            const std::vector<Own>& own) {
   if (groups.size() < 2) return 0;
@@ -327,6 +384,7 @@ std::size_t dominant_group(const std::vector<ModeGroup>& groups, std::span<const
   std::size_t best = 0;
   double best_share = -1.0;
   for (std::size_t m = 0; m < groups.size(); ++m) {
+    if (!groups[m].dominant_somewhere) continue;  // the top level is some FRF's dominant mode
     double share = 0.0;
     for (const Own& o : own) {
       double top = 0.0;
