@@ -16,6 +16,7 @@ set(SDOFID_SOURCES
   src/dsp/spectrum.cpp
   src/dsp/welch.cpp
   src/estimators/backbone.cpp
+  src/estimators/fdd.cpp
   src/estimators/half_power.cpp
   src/estimators/log_decrement.cpp
   src/estimators/noise_model.cpp
@@ -88,6 +89,7 @@ set(SDOFID_PUBLIC_HEADERS
   sdofid/dsp/spectrum.hpp
   sdofid/dsp/welch.hpp
   sdofid/estimators/backbone.hpp
+  sdofid/estimators/fdd.hpp
   sdofid/estimators/half_power.hpp
   sdofid/estimators/log_decrement.hpp
   sdofid/estimators/noise_model.hpp

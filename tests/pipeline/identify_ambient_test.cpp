@@ -212,5 +212,68 @@ TEST(IdentifyAmbient, KindOptionSetsThePlanAndIsReported) {
   std::filesystem::remove(path);
 }
 
+// Two modes seen by three channels (a seeded record: 377 and 764 correlation times): `channels`
+// has each channel's own, `modes` both modes from FDD / EFDD, each within the field tolerances
+// (1 % f_n, 25 % zeta) and 4 reported std of the truth, with a size in each channel; the top
+// level is one of the modes; the JSON carries `modes` and `channels`.
+TEST(IdentifyAmbient, SeveralChannelsGiveChannelsAndFddModes) {
+  AmbientSimulation s;
+  s.modes = {{10.0, 0.02, {1.0, 0.6, -0.5}}, {27.0, 0.015, {0.4, -0.7, 0.8}}};
+  s.sample_rate_hz = 100.0;
+  s.samples = 30000;
+  s.seed = 21;
+  const TimeRecord rec = simulate_ambient(s);
+  const std::size_t ch[] = {0, 1, 2};
+  auto id = identify_ambient(rec, ch);
+  ASSERT_TRUE(id) << id.error().message;
+  ASSERT_EQ(id->channels.size(), 3u);
+  ASSERT_EQ(id->modes.size(), 2u);
+  for (std::size_t m = 0; m < 2; ++m) {
+    const ModeEstimate& e = id->modes[m];
+    const AmbientMode& t = s.modes[m];
+    EXPECT_LT(std::abs(e.natural_frequency_hz / t.natural_frequency_hz - 1.0), 0.01) << m;
+    EXPECT_LT(std::abs(e.natural_frequency_hz - t.natural_frequency_hz), 4.0 * e.natural_frequency_hz_std) << m;
+    EXPECT_LT(std::abs(e.damping_ratio - t.damping_ratio), 4.0 * e.damping_ratio_std) << m;
+    EXPECT_LT(std::abs(e.damping_ratio / t.damping_ratio - 1.0), 0.25) << m;
+    ASSERT_EQ(e.amplitude.size(), 3u);
+    // The mode's rms in each channel: the simulated unit rms times |shape|, within 25 %.
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(e.amplitude[c], std::abs(t.shape[c]), 0.25 * std::abs(t.shape[c]) + 0.05) << m << c;
+  }
+  const double top = id->recommended.natural_frequency_hz;
+  EXPECT_TRUE(std::abs(top - 10.0) < 0.1 || std::abs(top - 27.0) < 0.27) << top;
+  EXPECT_EQ(id->channel, "ch1, ch2, ch3");
+  const std::string json = to_json(*id);
+  EXPECT_NE(json.find("\"channels\""), std::string::npos);
+  EXPECT_NE(json.find("\"modes\""), std::string::npos);
+}
+
+// --window START:END: only that part is analysed (a record whose first half is a 10 Hz mode
+// and whose second half a 15 Hz one gives 15 Hz in the second half's window, 10 Hz in the
+// first's), and the result says which part; a window with too few samples is a clear error.
+TEST(IdentifyAmbient, WindowSelectsThePartAnalysed) {
+  TimeRecord rec = ambient(10.0, 0.02, 200.0, 400.0, 5);
+  const TimeRecord later = ambient(15.0, 0.02, 200.0, 600.0, 6);
+  const std::size_t n = rec.size();
+  for (std::size_t i = 0; i < n && i < later.size(); ++i) rec.channels[0].values.push_back(later.channels[0].values[i]);
+  for (std::size_t i = n; i < rec.channels[0].values.size(); ++i) rec.time_s.push_back(static_cast<double>(i) / 200.0);
+  const double mid = rec.time_s[n - 1];
+  const std::size_t ch[] = {0};
+  IdentifyOptions o;
+  o.window_s = std::pair{mid + 0.5, rec.time_s.back()};
+  auto second = identify_ambient(rec, ch, o);
+  ASSERT_TRUE(second) << second.error().message;
+  EXPECT_NEAR(second->recommended.natural_frequency_hz, 15.0, 0.15);
+  EXPECT_NEAR(second->window_start_s, mid + 0.5, 0.01);
+  EXPECT_LT(second->samples, rec.size());
+  o.window_s = std::pair{0.0, mid};
+  auto first = identify_ambient(rec, ch, o);
+  ASSERT_TRUE(first) << first.error().message;
+  EXPECT_NEAR(first->recommended.natural_frequency_hz, 10.0, 0.1);
+  o.window_s = std::pair{1.0, 1.01};
+  auto none = identify_ambient(rec, ch, o);
+  ASSERT_FALSE(none);
+  EXPECT_NE(none.error().message.find("fewer than 16 samples"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace sdofid

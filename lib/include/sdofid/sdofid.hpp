@@ -11,6 +11,7 @@
 #include "sdofid/dsp/spectrum.hpp"
 #include "sdofid/dsp/welch.hpp"
 #include "sdofid/estimators/backbone.hpp"
+#include "sdofid/estimators/fdd.hpp"
 #include "sdofid/estimators/half_power.hpp"
 #include "sdofid/estimators/log_decrement.hpp"
 #include "sdofid/estimators/noise_model.hpp"

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <limits>
 #include <memory>
 
@@ -226,6 +227,24 @@ Expected<PsdFitResult> fit_output_spectrum(std::span<const double> frequency_hz,
     }
   }
   return r;
+}
+
+Expected<PsdFitResult> fit_output_spectrum_any_quantity(std::span<const double> frequency_hz,
+                                                       std::span<const double> psd,
+                                                       PsdFitOptions options) {
+  std::optional<PsdFitResult> best;
+  Error last{ErrorCode::kNotIdentifiable, "no spectral fit", {}, 0, 0};
+  for (int power = 0; power <= 2; ++power) {
+    options.numerator_power = power;
+    auto fit = fit_output_spectrum(frequency_hz, psd, options);
+    if (!fit) {
+      last = fit.error();
+      continue;
+    }
+    if (!best || fit->deviance < best->deviance) best = *fit;
+  }
+  if (!best) return std::unexpected(last);
+  return *best;
 }
 
 }  // namespace sdofid

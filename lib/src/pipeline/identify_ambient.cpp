@@ -21,6 +21,7 @@
 
 #include "dsp/fft.hpp"
 #include "sdofid/dsp/welch.hpp"
+#include "sdofid/estimators/fdd.hpp"
 #include "sdofid/estimators/random_decrement.hpp"
 #include "sdofid/fit/decay_fit.hpp"
 #include "sdofid/fit/psd_fit.hpp"
@@ -113,6 +114,12 @@ constexpr double kWhittleFnStdWidening = 1.25;
 // band spans 3 lines: refused.
 constexpr double kSuspectCorrelationTimes = 30.0;
 constexpr double kRefuseCorrelationTimes = 10.0;
+// --- Several channels: FDD / EFDD (estimators/fdd.hpp). ---
+// Below 4 lines in the half-power band the resolution (the Hann kernel widens the bell by
+// about (1/3) / (lines / 2)^2: over 8 % of zeta) exceeds the scatter of the EFDD damping of a
+// record that short: no standard error of zeta is claimed.
+constexpr double kEfddMinHalfPowerLines = 4.0;
+
 // Estimates that differ by more than 3 combined standard errors disagree.
 constexpr double kDisagreementSigmas = 3.0;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -330,19 +337,7 @@ std::pair<std::size_t, std::size_t> fit_band(const PowerSpectrum& p, double fs, 
 Expected<PsdFitResult> fit_best_power(const SpectralResult& r, PsdFitOptions o,
                                       const IdentifyOptions& io) {
   o.max_iterations = io.max_iterations;
-  std::optional<PsdFitResult> best;
-  Error last{ErrorCode::kNotIdentifiable, "no spectral fit", {}, 0, 0};
-  for (int power = 0; power <= 2; ++power) {
-    o.numerator_power = power;
-    auto fit = fit_output_spectrum(r.f, r.psd, o);
-    if (!fit) {
-      last = fit.error();
-      continue;
-    }
-    if (!best || fit->deviance < best->deviance) best = *fit;
-  }
-  if (!best) return std::unexpected(last);
-  return *best;
+  return fit_output_spectrum_any_quantity(r.f, r.psd, o);
 }
 
 // Lines far above the fit: harmonic lines, masked (with their leakage) in `mask`.
@@ -720,6 +715,170 @@ Expected<Identification> identify_one_channel(const TimeRecord& rec, std::size_t
   return id;
 }
 
+// --- Several channels: FDD / EFDD (Brincker, Zhang & Andersen 2001; estimators/fdd.hpp). ---
+
+// FDD of the channels (Welch's cross-spectral matrix, segments by fdd_segment_length) and an
+// EFDD estimate per peak, sorted by frequency; sharp lines left out, and a resolution too
+// coarse for a mode's damping, go to `warnings`.
+std::vector<ModeEstimate> fdd_modes(const TimeRecord& rec, std::span<const std::size_t> channels,
+                                    double narrowest_band_hz, int numerator_power,
+                                    const IdentifyOptions& io, std::vector<std::string>& warnings) {
+  std::vector<std::span<const double>> x;
+  for (std::size_t c : channels) x.emplace_back(rec.channels[c].values);
+  const double fs = rec.sample_rate_hz;
+  const std::size_t len = fdd_segment_length(rec.size(), fs, narrowest_band_hz);
+  if (len > rec.size()) return {};
+  const CrossSpectralMatrix g = cross_spectral_matrix(x, fs, {len});
+  FddOptions fo;
+  fo.first_line = kLowestLines;
+  fo.last_line = static_cast<std::size_t>(kHighestFraction * fs / g.resolution_hz);
+  if (io.band) {
+    fo.first_line = std::max<std::size_t>(1, static_cast<std::size_t>(io.band->low_hz / g.resolution_hz));
+    fo.last_line = static_cast<std::size_t>(io.band->high_hz / g.resolution_hz);
+  }
+  const FddResult fdd = frequency_domain_decomposition(g, fo);
+  EfddOptions eo;
+  eo.max_iterations = io.max_iterations;
+  eo.numerator_power = numerator_power;
+  const std::vector<EfddMode> efdd = efdd_modes(fdd, g.resolution_hz, g.dof, eo);
+  std::vector<ModeEstimate> modes;
+  for (std::size_t i = 0; i < efdd.size(); ++i) {
+    const EfddMode& e = efdd[i];
+    const std::string at = fmt("%.6g Hz", e.fitted ? e.natural_frequency_hz : fdd.peaks[i].frequency_hz);
+    if (!e.fitted) {
+      // A sharp isolated line is named (a harmonic); noise peaks between modes are not.
+      if (e.isolated) warnings.push_back("FDD: a sharp line at " + at + " (" + e.note + ") left out of `modes`");
+      continue;
+    }
+    ModeEstimate m{e.natural_frequency_hz, e.natural_frequency_hz_std, e.damping_ratio,
+                   e.damping_ratio_std, e.channel_rms};
+    if (e.half_power_lines < kEfddMinHalfPowerLines) {
+      warnings.push_back("FDD mode at " + at + ": its half-power band spans " +
+                         fmt("%.3g", e.half_power_lines) + " lines of the " +
+                         std::to_string(g.segments) + " Welch segments of " + std::to_string(len) +
+                         " samples (the record allows no longer): its EFDD damping is biased high "
+                         "by the resolution, no standard error is claimed");
+      m.damping_ratio_std = kInfinity;
+    }
+    modes.push_back(std::move(m));
+  }
+  detail::sort_by_frequency(modes);
+  return modes;
+}
+
+// The measured quantity's numerator power the channel's spectral fit chose (its whole band
+// decides it far better than an FDD bell), or -1.
+int numerator_power_of(const Identification& id) {
+  for (const auto& e : id.estimates) {
+    if (e.method != "whittle_psd") continue;
+    for (const auto& [name, value] : e.numbers) {
+      if (name == "numerator_power" && value >= 0.0 && value <= 2.0) return static_cast<int>(value);
+    }
+  }
+  return -1;
+}
+
+ChannelResult channel_result(const Identification& id) {
+  ChannelResult c;
+  c.channel = id.channel;
+  c.estimate = detail::mode_of(id.recommended);
+  c.modes = id.modes;
+  c.status = id.status;
+  return c;
+}
+
+// The channels' suspicions carried to the top level, each with the channel's warnings.
+void carry_channel_suspicions(Identification& top, const std::vector<Identification>& each) {
+  for (const auto& e : each) {
+    if (e.status != Status::kSuspect) continue;
+    for (Suspicion s : e.suspicions) add_suspicion(top, s);
+    for (const auto& w : e.warnings) top.warnings.push_back(e.channel + ": " + w);
+  }
+}
+
+// The EFDD mode nearest the top level's f_n, and whether the two disagree (kDisagreementSigmas).
+void check_fdd_agreement(Identification& top) {
+  const Estimate& r = top.recommended;
+  const ModeEstimate* near = nullptr;
+  for (const auto& m : top.modes) {
+    if (!near || std::abs(m.natural_frequency_hz - r.natural_frequency_hz) <
+                     std::abs(near->natural_frequency_hz - r.natural_frequency_hz)) {
+      near = &m;
+    }
+  }
+  if (near == nullptr) return;
+  const double sf = sigmas_apart(near->natural_frequency_hz, near->natural_frequency_hz_std,
+                                 r.natural_frequency_hz, r.natural_frequency_hz_std);
+  const double sz = sigmas_apart(near->damping_ratio, near->damping_ratio_std, r.damping_ratio,
+                                 r.damping_ratio_std);
+  if (std::max(sf, sz) <= kDisagreementSigmas) return;
+  add_suspicion(top, Suspicion::kEstimatorsDisagree);
+  top.warnings.push_back("the EFDD mode at " + fmt("%.6g Hz", near->natural_frequency_hz) +
+                         " (zeta " + fmt("%.4g", near->damping_ratio) + ") and the channel " +
+                         top.channels.front().channel + "'s estimate disagree by more than " +
+                         fmt("%.0f", kDisagreementSigmas) + " combined standard errors");
+}
+
+// Several channels: each identified on its own (`channels`); the top level is the channel whose
+// recommended damping is best determined (the channels share one excitation: no pooling that
+// would count it several times), carrying every channel's suspicions; `modes` from FDD / EFDD,
+// checked against the top level; then the status rules (qualify).
+Expected<Identification> identify_channels(const TimeRecord& rec, std::span<const std::size_t> channels,
+                                           const IdentifyOptions& io, const AmbientOptions& ao) {
+  std::vector<Identification> each;
+  std::optional<Error> first_error;
+  for (std::size_t c : channels) {
+    auto id = identify_one_channel(rec, c, io, ao);
+    if (id) each.push_back(std::move(*id));
+    else if (!first_error) first_error = id.error();
+  }
+  if (each.empty()) return std::unexpected(*first_error);
+  std::size_t best = 0;
+  double narrowest = kInfinity;
+  for (std::size_t i = 0; i < each.size(); ++i) {
+    const Estimate& e = each[i].recommended;
+    if (e.damping_ratio_std / e.damping_ratio < each[best].recommended.damping_ratio_std / each[best].recommended.damping_ratio) best = i;
+    if (e.damping_ratio > 0.0) narrowest = std::min(narrowest, 2.0 * e.damping_ratio * e.natural_frequency_hz);
+  }
+  Identification top = each[best];
+  top.channel.clear();
+  top.warnings.clear();
+  top.channels.push_back(channel_result(each[best]));
+  for (std::size_t i = 0; i < each.size(); ++i) {
+    if (i != best) top.channels.push_back(channel_result(each[i]));
+    top.channel += (top.channel.empty() ? "" : ", ") + rec.channels[channels[i]].name;
+  }
+  for (const auto& w : each[best].warnings) top.warnings.push_back(each[best].channel + ": " + w);
+  carry_channel_suspicions(top, each);
+  if (first_error) top.warnings.push_back("a channel was not identified: " + first_error->message);
+  auto modes = fdd_modes(rec, channels, narrowest, numerator_power_of(each[best]), io, top.warnings);
+  if (!modes.empty()) {
+    top.modes = std::move(modes);
+    check_fdd_agreement(top);
+  } else {
+    top.warnings.push_back("FDD found no mode in the cross-spectral matrix: `modes` is the top level's");
+  }
+  qualify(top);
+  return top;
+}
+
+// Every channel of `rec` inside [first, second] s (`--window START:END`).
+Expected<TimeRecord> in_window(const TimeRecord& rec, const std::pair<double, double>& w) {
+  const auto t = rec.time_s.begin();
+  const auto b = std::lower_bound(rec.time_s.begin(), rec.time_s.end(), w.first);
+  const auto e = std::upper_bound(rec.time_s.begin(), rec.time_s.end(), w.second);
+  if (!(w.second > w.first) || e <= b || e - b < 16) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "the window " + fmt("%g", w.first) + ":" + fmt("%g", w.second) +
+                          " s holds fewer than 16 samples of the record",
+                      rec.source);
+  }
+  TimeRecord out = rec;
+  out.time_s.assign(b, e);
+  for (auto& c : out.channels) c.values.assign(c.values.begin() + (b - t), c.values.begin() + (e - t));
+  return out;
+}
+
 }  // namespace
 
 Expected<Identification> identify_ambient(const TimeRecord& record,
@@ -737,7 +896,15 @@ Expected<Identification> identify_ambient(const TimeRecord& record,
   if (!(record.sample_rate_hz > 0.0) || record.size() < 2) {
     return make_error(ErrorCode::kMalformedInput, "no sample rate", record.source);
   }
-  return identify_one_channel(record, channels.front(), options, ambient);
+  if (options.window_s) {  // the window's part of every channel, identified as a record
+    auto part = in_window(record, *options.window_s);
+    if (!part) return std::unexpected(part.error());
+    IdentifyOptions o = options;
+    o.window_s.reset();
+    return identify_ambient(*part, channels, o, ambient);
+  }
+  if (channels.size() == 1) return identify_one_channel(record, channels.front(), options, ambient);
+  return identify_channels(record, channels, options, ambient);
 }
 
 }  // namespace sdofid

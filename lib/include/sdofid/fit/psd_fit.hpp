@@ -70,4 +70,10 @@ struct PsdFitResult {
                                                          std::span<const double> psd,
                                                          const PsdFitOptions& options);
 
+/// fit_output_spectrum for each measured quantity (numerator_power 0, 1, 2: displacement,
+/// velocity, acceleration) from the same start; the fit of least deviance (options'
+/// numerator_power is ignored). An error only when every one fails (the last one's).
+[[nodiscard]] Expected<PsdFitResult> fit_output_spectrum_any_quantity(
+    std::span<const double> frequency_hz, std::span<const double> psd, PsdFitOptions options);
+
 }  // namespace sdofid
