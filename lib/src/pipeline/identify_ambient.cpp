@@ -787,17 +787,21 @@ ChannelResult channel_result(const Identification& id) {
   return c;
 }
 
-// The channels' suspicions carried to the top level, each with the channel's warnings.
-void carry_channel_suspicions(Identification& top, const std::vector<Identification>& each) {
-  for (const auto& e : each) {
-    if (e.status != Status::kSuspect) continue;
+// The top level's warnings: the best channel's, and every suspect channel's suspicions with its
+// warnings, each prefixed by the channel's name.
+void carry_channel_suspicions(Identification& top, const std::vector<Identification>& each,
+                              std::size_t best) {
+  top.warnings.clear();
+  for (std::size_t i = 0; i < each.size(); ++i) {
+    const Identification& e = each[i];
+    if (i != best && e.status != Status::kSuspect) continue;
     for (Suspicion s : e.suspicions) add_suspicion(top, s);
     for (const auto& w : e.warnings) top.warnings.push_back(e.channel + ": " + w);
   }
 }
 
 // The EFDD mode nearest the top level's f_n, and whether the two disagree (kDisagreementSigmas).
-void check_fdd_agreement(Identification& top) {
+void check_fdd_agreement(Identification& top, const std::string& best_channel) {
   const Estimate& r = top.recommended;
   const ModeEstimate* near = nullptr;
   for (const auto& m : top.modes) {
@@ -815,7 +819,7 @@ void check_fdd_agreement(Identification& top) {
   add_suspicion(top, Suspicion::kEstimatorsDisagree);
   top.warnings.push_back("the EFDD mode at " + fmt("%.6g Hz", near->natural_frequency_hz) +
                          " (zeta " + fmt("%.4g", near->damping_ratio) + ") and the channel " +
-                         top.channels.front().channel + "'s estimate disagree by more than " +
+                         best_channel + "'s estimate disagree by more than " +
                          fmt("%.0f", kDisagreementSigmas) + " combined standard errors");
 }
 
@@ -837,24 +841,22 @@ Expected<Identification> identify_channels(const TimeRecord& rec, std::span<cons
   double narrowest = kInfinity;
   for (std::size_t i = 0; i < each.size(); ++i) {
     const Estimate& e = each[i].recommended;
-    if (e.damping_ratio_std / e.damping_ratio < each[best].recommended.damping_ratio_std / each[best].recommended.damping_ratio) best = i;
+    const Estimate& b = each[best].recommended;
+    if (e.damping_ratio_std / e.damping_ratio < b.damping_ratio_std / b.damping_ratio) best = i;
     if (e.damping_ratio > 0.0) narrowest = std::min(narrowest, 2.0 * e.damping_ratio * e.natural_frequency_hz);
   }
   Identification top = each[best];
   top.channel.clear();
-  top.warnings.clear();
-  top.channels.push_back(channel_result(each[best]));
-  for (std::size_t i = 0; i < each.size(); ++i) {
-    if (i != best) top.channels.push_back(channel_result(each[i]));
-    top.channel += (top.channel.empty() ? "" : ", ") + rec.channels[channels[i]].name;
+  for (const auto& e : each) {
+    top.channels.push_back(channel_result(e));
+    top.channel += (top.channel.empty() ? "" : ", ") + e.channel;
   }
-  for (const auto& w : each[best].warnings) top.warnings.push_back(each[best].channel + ": " + w);
-  carry_channel_suspicions(top, each);
+  carry_channel_suspicions(top, each, best);
   if (first_error) top.warnings.push_back("a channel was not identified: " + first_error->message);
   auto modes = fdd_modes(rec, channels, narrowest, numerator_power_of(each[best]), io, top.warnings);
   if (!modes.empty()) {
     top.modes = std::move(modes);
-    check_fdd_agreement(top);
+    check_fdd_agreement(top, each[best].channel);
   } else {
     top.warnings.push_back("FDD found no mode in the cross-spectral matrix: `modes` is the top level's");
   }
