@@ -750,8 +750,12 @@ std::vector<ModeEstimate> fdd_modes(const TimeRecord& rec, std::span<const std::
       if (e.isolated) warnings.push_back("FDD: a sharp line at " + at + " (" + e.note + ") left out of `modes`");
       continue;
     }
-    ModeEstimate m{e.natural_frequency_hz, e.natural_frequency_hz_std, e.damping_ratio,
-                   e.damping_ratio_std, e.channel_rms};
+    ModeEstimate m;
+    m.natural_frequency_hz = e.natural_frequency_hz;
+    m.natural_frequency_hz_std = e.natural_frequency_hz_std;
+    m.damping_ratio = e.damping_ratio;
+    m.damping_ratio_std = e.damping_ratio_std;
+    m.amplitude = e.channel_rms;
     if (e.half_power_lines < kEfddMinHalfPowerLines) {
       warnings.push_back("FDD mode at " + at + ": its half-power band spans " +
                          fmt("%.3g", e.half_power_lines) + " lines of the " +
