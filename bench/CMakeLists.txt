@@ -21,6 +21,7 @@ target_link_libraries(bench_coverage PRIVATE sdofid)
 # False-alarm rate of every suspicion, warning and refusal on clean records (issue 22 item 6).
 add_executable(bench_false_alarms false_alarms.cpp)
 target_link_libraries(bench_false_alarms PRIVATE sdofid)
+target_include_directories(bench_false_alarms PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # impact_sim.hpp
 
 # The impact route and the joint fit of several responses against the CRLB, and the FRF shape
 # chosen by BIC (issue 21, "How it is checked").

@@ -547,3 +547,40 @@ TEST(IdentifyDecay, AStrongDistortionHarmonicIsStillAHarmonic) {
 
 }  // namespace
 }  // namespace sdofid
+
+namespace sdofid {
+namespace {
+
+// A single-mode decay in AR(1) sensor noise of phi 0.9 (its spectrum rises 13 x above the
+// median towards 0 Hz): no nuisance mode is fitted to the noise's slow part (before the
+// residual peaks had to stand above the floor beside them, 56 % of such records got one:
+// bench/false_alarms.cpp), and f_n, zeta are right.
+TEST(IdentifyDecay, ColouredNoiseGetsNoNuisanceMode) {
+  int with_extra = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    DecaySimulation sim;
+    sim.natural_frequency_hz = 40.0;
+    sim.damping_ratio = 0.02;
+    sim.sample_rate_hz = 1000.0;
+    sim.samples = 1000;
+    sim.phase_rad = 0.7;
+    TimeRecord rec = simulate_free_decay(sim);
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> g(0.0, 1.0);
+    const double phi = 0.9, sigma = 0.01;
+    double e = sigma * g(rng);
+    for (double& v : rec.channels[0].values) {
+      v += e;
+      e = phi * e + sigma * std::sqrt(1.0 - phi * phi) * g(rng);
+    }
+    auto id = identify_free_decay(rec, 0);
+    ASSERT_TRUE(id) << id.error().message;
+    with_extra += id->modes.size() > 1 ? 1 : 0;
+    EXPECT_NEAR(id->recommended.natural_frequency_hz / 40.0, 1.0, 1e-3) << seed;
+    EXPECT_NEAR(id->recommended.damping_ratio / 0.02, 1.0, 0.05) << seed;
+  }
+  EXPECT_EQ(with_extra, 0);
+}
+
+}  // namespace
+}  // namespace sdofid

@@ -377,7 +377,9 @@ TEST(IdentifyFrf, UnresolvedPeakFarAboveTheNoiseIsIdentified) {
     for (Complex& h : rec.response) h += 0.005 * peak * Complex(n01(rng), n01(rng));
     auto id = identify_frf(rec, {});
     ASSERT_TRUE(id.has_value()) << seed << ": " << id.error().message;
-    EXPECT_TRUE(has_warning(*id, "the fitted half-power band spans only")) << seed;
+    // A note on the fit, not a warning (the model describes the record: zeta holds).
+    EXPECT_FALSE(has_warning(*id, "half-power band")) << seed;
+    EXPECT_NE(find(*id, "frf_fit")->note.find("the fitted half-power band spans only"), std::string::npos) << seed;
     EXPECT_NEAR(id->recommended.natural_frequency_hz, fn, 0.01 * fn) << seed;
   }
 }
@@ -387,8 +389,9 @@ TEST(IdentifyFrf, UnresolvedHalfPowerBandIsFlaggedButTheFitIsExact) {
   const FrfRecord rec = make_record(FrfModel::kReceptance, fn, z, 20.0, 45.0, 2 * z * fn / 1.3);
   auto id = identify_frf(rec, {});
   ASSERT_TRUE(id.has_value()) << id.error().message;
-  EXPECT_TRUE(has_warning(*id, "half-power band holds only 1.3 lines")) << id->warnings.size();
-  EXPECT_TRUE(has_warning(*id, "unresolved"));
+  // A note on the half-power estimates (not valid, so not recommended), not a warning.
+  EXPECT_FALSE(has_warning(*id, "unresolved"));
+  EXPECT_NE(find(*id, "half_power")->note.find("unresolved (1.3 lines in the band)"), std::string::npos);
   EXPECT_FALSE(find(*id, "half_power")->valid);
   EXPECT_EQ(id->recommended.method, "frf_fit");
   EXPECT_NEAR(id->recommended.natural_frequency_hz, fn, 1e-6 * fn);
@@ -573,7 +576,8 @@ TEST(IdentifyFrfReal, VtbCase1) {
   EXPECT_NEAR(id.recommended.natural_frequency_hz, 212.09, 0.1);
   EXPECT_GE(id.recommended.damping_ratio, 0.0006);
   EXPECT_LE(id.recommended.damping_ratio, 0.0012);
-  EXPECT_TRUE(has_warning(id, "unresolved"));  // 1.1 lines at half power
+  // 1.1 lines at half power: a note on the half-power estimate (not valid), not a warning.
+  EXPECT_NE(find(id, "half_power")->note.find("unresolved"), std::string::npos);
   EXPECT_TRUE(has_warning(id, "coherence"));   // about 0.3 near the peak
 }
 
@@ -602,8 +606,9 @@ TEST(IdentifyFrfReal, PyuffBeamAccelerance) {
     const Identification id = identify_real("pyuff_beam_accelerance_3pts.csv", column,
                                             FrfModel::kAccelerance, 40.0, 70.0);
     EXPECT_NEAR(id.recommended.natural_frequency_hz, 51.5, 0.3) << column;
-    EXPECT_TRUE(has_warning(id, "the half-power estimate is unresolved")) << column;
-    EXPECT_TRUE(has_warning(id, "zeta is resolution-limited")) << column;
+    EXPECT_FALSE(find(id, "half_power")->valid) << column;
+    EXPECT_NE(find(id, "half_power")->note.find("unresolved"), std::string::npos) << column;
+    EXPECT_NE(find(id, "frf_fit")->note.find("half-power band spans only"), std::string::npos) << column;
     EXPECT_FALSE(has_warning(id, "fitted phase suggests")) << column;
   }
 }

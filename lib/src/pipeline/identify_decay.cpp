@@ -297,6 +297,16 @@ constexpr double kRestartBelowRSquared = 0.5;
 // F ratio of a residual mode's four parameters needed to keep it (far beyond F(4, N)'s 99.9 %
 // point ~ 4.6): weaker modes must earn their parameters. The decay as a whole: F > 15.
 constexpr double kResidualModeF = 25.0, kDecayF = 15.0;
+// A residual peak must also stand 4 x the floor beside it, the median line 25-50 % of its
+// frequency away on both sides (its own skirt, 2 zeta f wide at half power, mostly left out):
+// coloured sensor noise (AR(1) phi 0.9 rises 13 x above the whole spectrum's median towards
+// 0 Hz) has no peak there, and the F test, which takes the residual for white, passes any slow
+// component of it (bench/false_alarms.cpp: without this, a nuisance mode on 56 % of AR(1) 0.9
+// decays). 4 x in magnitude is beyond the 99.99 % point of a noise line over its median
+// (exponential power: sqrt(ln(1e4) / ln 2) = 3.6); a mode's peak stands 0.375 / zeta over its
+// skirt there (7.5 at zeta 0.05).
+constexpr double kSideFloorContrast = 4.0;
+constexpr double kSideFloorNear = 0.25, kSideFloorFar = 0.5;
 // The oscillation hardly decays when its envelope keeps more than 95 % over the window.
 constexpr double kHardlyDecays = 0.95;
 // Amplitude-dependent damping: classes above 20 residual rms, a change of 25 % and 3 std.
@@ -747,8 +757,8 @@ DecayStartValues start_values(const DecayWindow& w, const DecaySignal& sig,
 namespace {
 
 // A weaker mode the first look missed shows in the residual's spectrum: the strongest residual
-// peak that is neither the mode nor a known one nor a (weak) harmonic, if it stands 12 x the
-// floor. `dominant_magnitude`: the first spectrum's dominant peak (the same scaling).
+// peak that is neither the mode nor a known one nor a (weak) harmonic and stands 12 x the
+// floor around it. `dominant_magnitude`: the first spectrum's dominant peak (the same scaling).
 std::optional<double> residual_mode_hz(const DecayWindow& w, double fs, const DecayFitResult& fit,
                                        const DecayFitOptions& fo, double dominant_magnitude) {
   const std::span<const double> tw = w.t, xw = w.x;
@@ -766,6 +776,15 @@ std::optional<double> residual_mode_hz(const DecayWindow& w, double fs, const De
   const auto rp = spectral_peaks(rs, 3.0 / (tw[rn - 1] - tw.front()), fs / 2, 60, 0.0);
   const double fm = fit.mode.natural_frequency_hz;
   const double rfloor = median(rs.magnitude);
+  const auto side_floor = [&](std::size_t bin) {
+    const auto b = static_cast<double>(bin);
+    const auto line = [&](double f) { return std::min(rs.magnitude.size(), static_cast<std::size_t>(f * b)); };
+    std::vector<double> side(rs.magnitude.begin() + static_cast<std::ptrdiff_t>(line(1.0 - kSideFloorFar)),
+                             rs.magnitude.begin() + static_cast<std::ptrdiff_t>(line(1.0 - kSideFloorNear)));
+    side.insert(side.end(), rs.magnitude.begin() + static_cast<std::ptrdiff_t>(line(1.0 + kSideFloorNear)),
+                rs.magnitude.begin() + static_cast<std::ptrdiff_t>(line(1.0 + kSideFloorFar)));
+    return side.empty() ? 0.0 : median(side);
+  };
   for (const auto& p : rp) {
     const double ratio = p.frequency_hz / fm;
     const bool harm = is_harmonic(ratio, p.magnitude, dominant_magnitude, true);
@@ -773,10 +792,9 @@ std::optional<double> residual_mode_hz(const DecayWindow& w, double fs, const De
     for (const auto& e : fo.extra_modes) {
       known |= std::abs(p.frequency_hz - e.natural_frequency_hz) < kModeSeparation * p.frequency_hz;
     }
-    if (!harm && !known) {
-      if (p.magnitude < kWeakModeOverFloor * rfloor) return std::nullopt;
-      return p.frequency_hz;
-    }
+    if (harm || known) continue;
+    if (p.magnitude < kWeakModeOverFloor * rfloor) return std::nullopt;
+    if (!(p.magnitude < kSideFloorContrast * side_floor(p.bin))) return p.frequency_hz;
   }
   return std::nullopt;
 }

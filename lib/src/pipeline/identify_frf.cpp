@@ -413,9 +413,11 @@ void half_power_estimates(const FrfStart& s, const std::string& model_name, Iden
     exact.valid = false;
     exact.note = "the half-power band admits no exact " + model_name + " inversion";
   }
+  // An unresolved half-power band is a note on these two estimates, not a warning: they are
+  // then not valid, so never recommended, and the recommended fit does not rest on them (on
+  // clean single-mode FRFs of zeta 0.002 at 400 lines the warning fired on 33 % of the records
+  // whose fit was right: bench/false_alarms.cpp, RESULTS.md).
   if (!hp->resolved) {
-    id.warnings.push_back("half-power band holds only " + num(hp->band_lines, 2) +
-                          " lines: the half-power estimate is unresolved");
     approx.valid = false;
     exact.valid = false;
     approx.note += "; unresolved (" + num(hp->band_lines, 2) + " lines in the band)";
@@ -755,10 +757,12 @@ Estimate frf_fit_estimate(const FrfLines& lines, const FrfBand& band, const FrfF
     // unresolved peak (its phase mostly), which the gain and residual terms also shape.
     const double fitted_lines = fitted_half_power_lines(r, f_band);
     fe.numbers.push_back({"fitted_half_power_lines", fitted_lines});
+    // A note on the estimate, not a warning: on a record the model describes zeta and its std
+    // hold below a line (bench/false_alarms.cpp: 33 % of clean zeta-0.002 FRFs would warn);
+    // where the peak is smeared by leakage the low-coherence warning and a failed fit say so.
     if (fitted_lines < 1.0)
-      warnings.push_back("the fitted half-power band spans only " + num(fitted_lines, 2) +
-                         " lines: zeta is resolution-limited (it rests on the tails of an "
-                         "unresolved peak); finer lines are needed to trust it");
+      fe.note += "; the fitted half-power band spans only " + num(fitted_lines, 2) +
+                 " lines: zeta rests on the tails of an unresolved peak";
   }
   if (frf.has_phase && fe.valid && r.r_squared > kPhaseCheckRSquared) {
     phase_warning(st.options.model, wrap_deg(std::isfinite(st.free_phase_deg)

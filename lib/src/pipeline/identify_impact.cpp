@@ -169,14 +169,16 @@ Expected<Identification> identify_impact(const TimeRecord& rec, const RecordPlan
   Identification id = std::move(*timed);
   id.kind = "impact";
   id.samples = rec.size();
-  id.warnings.insert(id.warnings.begin(),
-                     "impact: the hit in " + rec.channels[force].name + " at " +
-                         num(rec.time_s[pulse->peak], 6) + " s (" +
-                         std::to_string(pulse->end - pulse->start) +
-                         " samples over 10 % of its peak); the free decay is fitted from " +
-                         num(rec.time_s[from], 6) + " s");
+  // Where the hit is and where the fit starts is what the route believed, not a warning (it
+  // fired on every clean hammer test: bench/false_alarms.cpp): a note on the time fit, in the
+  // report line, and window_s.
+  const std::string hit = "the hit in " + rec.channels[force].name + " at " +
+                          num(rec.time_s[pulse->peak], 6) + " s (" +
+                          std::to_string(pulse->end - pulse->start) +
+                          " samples over 10 % of its peak); the free decay is fitted from " +
+                          num(rec.time_s[from], 6) + " s";
   for (auto& e : id.estimates) {
-    if (e.method == "time_fit" || e.method == "joint_time_fit") e.note += e.note.empty() ? "free decay after the hit" : "; free decay after the hit";
+    if (e.method == "time_fit" || e.method == "joint_time_fit") e.note += e.note.empty() ? "free decay after " + hit : "; free decay after " + hit;
   }
   // 2. The FRF of the hit, for the best-determined response.
   std::size_t response = plan.responses.front();
@@ -194,7 +196,7 @@ Expected<Identification> identify_impact(const TimeRecord& rec, const RecordPlan
   }
   id.report = "impact (" + rec.channels[force].name + " -> " + id.channel + "): f_n = " +
               num(id.recommended.natural_frequency_hz, 6) + " Hz, zeta = " +
-              num(id.recommended.damping_ratio, 5) + " (" + id.recommended.method + ")";
+              num(id.recommended.damping_ratio, 5) + " (" + id.recommended.method + "); " + hit;
   return id;
 }
 

@@ -115,20 +115,24 @@ Expected<Identification> choose_by_criterion(const FrfRecord& frf, const Identif
     char signed_delta[32];
     std::snprintf(signed_delta, sizeof signed_delta, "%+.3g", delta);
     text += " (runner-up " + second.model + ", BIC " + signed_delta + ")";
+    // Two shapes that fit alike matter only when their poles differ: then a warning and a
+    // suspicion; when they agree, f_n and zeta do not depend on the choice and it is a note in
+    // the report (the model line shows the runner-up and its BIC), not a warning (it fired on
+    // 26 % of clean receptance FRFs of small zeta: bench/false_alarms.cpp, RESULTS.md).
     if (std::abs(delta) < kWeakEvidenceBic) {
       const Estimate& b = second.recommended;
       const double apart = detail::sigmas_apart(id.recommended, b);
-      std::string w = "the FRF's shape is uncertain: " + id.model + " and " + second.model +
-                      " fit it alike (BIC " + num(std::abs(delta), 3) + " apart)";
+      const std::string alike = id.model + " and " + second.model + " fit it alike (BIC " +
+                                num(std::abs(delta), 3) + " apart)";
       if (apart > kPoleDisagreementSigmas) {
         add_suspicion(id, Suspicion::kModelAmbiguous);
-        w += ", and their poles differ (" + second.model + ": f_n = " +
-             num(b.natural_frequency_hz, 7) + " Hz, zeta = " + num(b.damping_ratio, 4) + ", " +
-             num(apart, 3) + " std apart); name the FRF's quantity or give the model";
+        id.warnings.push_back("the FRF's shape is uncertain: " + alike + ", and their poles differ (" +
+                              second.model + ": f_n = " + num(b.natural_frequency_hz, 7) +
+                              " Hz, zeta = " + num(b.damping_ratio, 4) + ", " + num(apart, 3) +
+                              " std apart); name the FRF's quantity or give the model");
       } else {
-        w += "; their poles agree within " + num(kPoleDisagreementSigmas, 2) + " std";
+        text += "; " + alike + ", their poles agree within " + num(kPoleDisagreementSigmas, 2) + " std";
       }
-      id.warnings.push_back(std::move(w));
     }
   }
   id.report += "; " + text;
