@@ -377,7 +377,9 @@ TEST(IdentifyFrf, UnresolvedPeakFarAboveTheNoiseIsIdentified) {
     for (Complex& h : rec.response) h += 0.005 * peak * Complex(n01(rng), n01(rng));
     auto id = identify_frf(rec, {});
     ASSERT_TRUE(id.has_value()) << seed << ": " << id.error().message;
-    EXPECT_TRUE(has_warning(*id, "the fitted half-power band spans only")) << seed;
+    // A note on the fit, not a warning (the model describes the record: zeta holds).
+    EXPECT_FALSE(has_warning(*id, "half-power band")) << seed;
+    EXPECT_NE(find(*id, "frf_fit")->note.find("the fitted half-power band spans only"), std::string::npos) << seed;
     EXPECT_NEAR(id->recommended.natural_frequency_hz, fn, 0.01 * fn) << seed;
   }
 }
@@ -387,8 +389,9 @@ TEST(IdentifyFrf, UnresolvedHalfPowerBandIsFlaggedButTheFitIsExact) {
   const FrfRecord rec = make_record(FrfModel::kReceptance, fn, z, 20.0, 45.0, 2 * z * fn / 1.3);
   auto id = identify_frf(rec, {});
   ASSERT_TRUE(id.has_value()) << id.error().message;
-  EXPECT_TRUE(has_warning(*id, "half-power band holds only 1.3 lines")) << id->warnings.size();
-  EXPECT_TRUE(has_warning(*id, "unresolved"));
+  // A note on the half-power estimates (not valid, so not recommended), not a warning.
+  EXPECT_FALSE(has_warning(*id, "unresolved"));
+  EXPECT_NE(find(*id, "half_power")->note.find("unresolved (1.3 lines in the band)"), std::string::npos);
   EXPECT_FALSE(find(*id, "half_power")->valid);
   EXPECT_EQ(id->recommended.method, "frf_fit");
   EXPECT_NEAR(id->recommended.natural_frequency_hz, fn, 1e-6 * fn);
@@ -399,21 +402,83 @@ TEST(IdentifyFrf, PhaseOfTheWrongModelIsReported) {
   const double fn = 20.0, z = 0.03;
   const FrfRecord acc = make_record(FrfModel::kAccelerance, fn, z, 10.0, 30.0, 0.02);
   IdentifyOptions o;
-  o.model = FrfModel::kReceptance;
-  auto wrong = identify_frf(acc, o);
-  ASSERT_TRUE(wrong.has_value());
-  EXPECT_TRUE(has_warning(*wrong, "not a receptance FRF"));
-  EXPECT_TRUE(has_warning(*wrong, "accelerance"));
   o.model = FrfModel::kAccelerance;
   auto right = identify_frf(acc, o);
   ASSERT_TRUE(right.has_value());
   EXPECT_FALSE(has_warning(*right, "fitted phase suggests"));
-  // Mobility data fitted as receptance: 90 deg off.
+  // Mobility data fitted as receptance or as accelerance: 90 deg off either way.
   const FrfRecord mob = make_record(FrfModel::kMobility, fn, z, 10.0, 30.0, 0.02);
-  o.model = FrfModel::kReceptance;
-  auto mobility = identify_frf(mob, o);
-  ASSERT_TRUE(mobility.has_value());
-  EXPECT_TRUE(has_warning(*mobility, "mobility"));
+  for (FrfModel m : {FrfModel::kReceptance, FrfModel::kAccelerance}) {
+    o.model = m;
+    auto mobility = identify_frf(mob, o);
+    ASSERT_TRUE(mobility.has_value());
+    EXPECT_TRUE(has_warning(*mobility, "fitted phase suggests this is not"));
+    EXPECT_TRUE(has_warning(*mobility, "looks like mobility data"));
+  }
+}
+
+// A negative residue (a transfer FRF with the response beyond a node of the mode, or the
+// opposite sign convention for force) puts the phase near 180 deg: not a wrong shape, and it
+// leaves f_n and zeta as they are, so no phase warning.
+TEST(IdentifyFrf, NegativeResidueIsNotAWrongShape) {
+  const double fn = 20.0, z = 0.03;
+  for (FrfModel m : {FrfModel::kReceptance, FrfModel::kMobility, FrfModel::kAccelerance}) {
+    FrfRecord rec = make_record(m, fn, z, 10.0, 30.0, 0.02);
+    for (Complex& h : rec.response) h = -h;
+    IdentifyOptions o;
+    o.model = m;
+    auto id = identify_frf(rec, o);
+    ASSERT_TRUE(id.has_value());
+    EXPECT_FALSE(has_warning(*id, "fitted phase suggests")) << to_string(m);
+    EXPECT_NEAR(id->recommended.natural_frequency_hz, fn, 1e-6 * fn);  // noise-free data
+    EXPECT_NEAR(id->recommended.damping_ratio, z, 1e-6 * z);
+  }
+}
+
+// A receptance table of three well-separated modes (residues 1, 0.4, 0.3) with seeded complex
+// noise: the top level is the dominant mode, and `modes` lists all three, each within 4 of its
+// standard errors of the truth; a one-mode table of the same noise lists one mode.
+TEST(IdentifyFrf, EveryResonanceOfTheTableIsInModes) {
+  struct Mode { double fn, zeta, gain; };
+  const Mode truth[] = {{20.0, 0.02, 1.0}, {60.0, 0.01, 0.4}, {110.0, 0.015, 0.3}};
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, 0.01 / std::sqrt(2.0));
+    FrfRecord three, one;
+    three.source = one.source = "synthetic";
+    three.name = one.name = "H";
+    for (double f = 0.5; f < 150.0; f += 0.25) {
+      Complex h3 = 0.0;
+      for (const Mode& m : truth) h3 += m.gain * frf_shape(FrfModel::kReceptance, f / m.fn, m.zeta);
+      const Complex e(noise(rng), noise(rng));
+      three.frequency_hz.push_back(f);
+      three.response.push_back(h3 + e);
+      one.frequency_hz.push_back(f);
+      one.response.push_back(truth[0].gain * frf_shape(FrfModel::kReceptance, f / truth[0].fn, truth[0].zeta) + e);
+    }
+    IdentifyOptions o;
+    o.model = FrfModel::kReceptance;
+    auto id = identify_frf(three, o);
+    ASSERT_TRUE(id.has_value()) << id.error().message;
+    EXPECT_NEAR(id->recommended.natural_frequency_hz, truth[0].fn, 4.0 * id->recommended.natural_frequency_hz_std);
+    ASSERT_EQ(id->modes.size(), 3u) << "seed " << seed;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const ModeEstimate& m = id->modes[k];
+      EXPECT_NEAR(m.natural_frequency_hz, truth[k].fn, 4.0 * m.natural_frequency_hz_std) << k;
+      EXPECT_NEAR(m.damping_ratio, truth[k].zeta, 4.0 * m.damping_ratio_std) << k;
+      ASSERT_EQ(m.amplitude.size(), 1u);
+      EXPECT_NEAR(m.amplitude[0], truth[k].gain, 0.05 * truth[k].gain) << k;
+    }
+    auto single = identify_frf(one, o);
+    ASSERT_TRUE(single.has_value());
+    EXPECT_EQ(single->modes.size(), 1u) << "seed " << seed;
+    // A band given: that band's mode only.
+    o.band = Band{50.0, 70.0};
+    auto banded = identify_frf(three, o);
+    ASSERT_TRUE(banded.has_value());
+    ASSERT_EQ(banded->modes.size(), 1u);
+    EXPECT_NEAR(banded->modes[0].natural_frequency_hz, truth[1].fn, 4.0 * banded->modes[0].natural_frequency_hz_std);
+  }
 }
 
 TEST(IdentifyFrf, ConjugateConventionIsDetected) {
@@ -573,7 +638,8 @@ TEST(IdentifyFrfReal, VtbCase1) {
   EXPECT_NEAR(id.recommended.natural_frequency_hz, 212.09, 0.1);
   EXPECT_GE(id.recommended.damping_ratio, 0.0006);
   EXPECT_LE(id.recommended.damping_ratio, 0.0012);
-  EXPECT_TRUE(has_warning(id, "unresolved"));  // 1.1 lines at half power
+  // 1.1 lines at half power: a note on the half-power estimate (not valid), not a warning.
+  EXPECT_NE(find(id, "half_power")->note.find("unresolved"), std::string::npos);
   EXPECT_TRUE(has_warning(id, "coherence"));   // about 0.3 near the peak
 }
 
@@ -602,8 +668,9 @@ TEST(IdentifyFrfReal, PyuffBeamAccelerance) {
     const Identification id = identify_real("pyuff_beam_accelerance_3pts.csv", column,
                                             FrfModel::kAccelerance, 40.0, 70.0);
     EXPECT_NEAR(id.recommended.natural_frequency_hz, 51.5, 0.3) << column;
-    EXPECT_TRUE(has_warning(id, "the half-power estimate is unresolved")) << column;
-    EXPECT_TRUE(has_warning(id, "zeta is resolution-limited")) << column;
+    EXPECT_FALSE(find(id, "half_power")->valid) << column;
+    EXPECT_NE(find(id, "half_power")->note.find("unresolved"), std::string::npos) << column;
+    EXPECT_NE(find(id, "frf_fit")->note.find("half-power band spans only"), std::string::npos) << column;
     EXPECT_FALSE(has_warning(id, "fitted phase suggests")) << column;
   }
 }

@@ -77,7 +77,10 @@ constexpr double kMinProminenceSigmas = 3.0;  // ... and 3 noise std above the h
 constexpr double kMinResonanceF = 20.0;       // then the fit must explain it (F ratio)
 constexpr double kSpikeFalseAlarm = 0.01;     // an unresolved peak: P(noise spike this high)
 constexpr std::size_t kMaxWholeTableLines = 2048;  // last look at the whole table: up to this
-constexpr double kPhaseWarningDeg = 45.0;     // |arg G| beyond this: model phase disagrees
+// |arg G| this far from 0 and from 180 deg: the model's phase disagrees with the data's. Half of
+// the 90 deg between the numerators of receptance, mobility and accelerance (THEORY.md
+// section 4), so the warning names the shape the phase is nearest to.
+constexpr double kPhaseWarningDeg = 45.0;
 constexpr double kLowCoherence = 0.6;
 
 std::string num(double v, int digits = 6) { return detail::significant(v, digits); }
@@ -186,6 +189,11 @@ constexpr std::size_t kMinResidualLines = 12;  // residual terms (4 more paramet
 constexpr double kAlternateStartRatio = 2.0;   // the 5-line average's width 2x off: fit from it too
 constexpr double kSignificantProminence = 0.1; // another peak counts with 10 % of the prominence
 constexpr double kSignificantSigmas = 6.0;     // ... or 6 noise std (noise alone: 2e-9)
+// Another resonance of the table is looked at when its peak rises 1 % of the largest peak's
+// prominence (and kSignificantSigmas noise std) above its bases: a mode 40 dB below the
+// dominant one is still one a user would name; the fit of its band then decides (resonance
+// test, status).
+constexpr double kOtherModeProminence = 0.01;
 constexpr double kZetaLowerBound = 1.01e-8;    // the fit's bound on zeta (1e-8) and 1 % above
 constexpr double kPhaseCheckRSquared = 0.5;    // the phase is judged only on a fit that explains
 
@@ -385,6 +393,36 @@ Expected<FrfBand> frf_band(const FrfLines& lines, const IdentifyOptions& options
   return b;
 }
 
+std::vector<Band> other_peak_bands(const FrfRecord& frf, const IdentifyOptions& options,
+                                   const Band& skip, std::size_t max_bands) {
+  const Expected<FrfLines> lines = frf_lines(frf, options);
+  if (!lines) return {};
+  const Expected<std::pair<std::size_t, std::size_t>> range = candidate_lines(*lines, options);
+  if (!range) return {};
+  const auto [first, last] = *range;
+  const std::vector<double>& mag = lines->magnitude;
+  const double sigma = noise_std(frf, mag, first, last);
+  std::vector<ProminentPeak> peaks = prominent_peaks(mag, first, last);
+  double top = 0.0;
+  for (const ProminentPeak& p : peaks) top = std::max(top, p.prominence);
+  const double significant = std::max(kOtherModeProminence * top, kSignificantSigmas * sigma);
+  std::vector<ProminentPeak> others;
+  for (const ProminentPeak& p : peaks) {
+    const double f = frf.frequency_hz[p.line];
+    if (p.prominence >= significant && (f < skip.low_hz || f > skip.high_hz)) others.push_back(p);
+  }
+  std::sort(others.begin(), others.end(),
+            [](const ProminentPeak& a, const ProminentPeak& b) { return a.prominence > b.prominence; });
+  if (others.size() > max_bands) others.resize(max_bands);
+  std::vector<Band> bands;
+  for (const ProminentPeak& p : others) {
+    const auto [b_first, b_last] = band_around_peak(*lines, mag, peaks, p, first, last, sigma);
+    if (b_last - b_first >= kMinFrfLines)
+      bands.push_back(Band{frf.frequency_hz[b_first], frf.frequency_hz[b_last - 1]});
+  }
+  return bands;
+}
+
 namespace {
 
 // The half-power estimates (eq. 105 and the shape's exact inversion, THEORY.md section 5).
@@ -413,9 +451,11 @@ void half_power_estimates(const FrfStart& s, const std::string& model_name, Iden
     exact.valid = false;
     exact.note = "the half-power band admits no exact " + model_name + " inversion";
   }
+  // An unresolved half-power band is a note on these two estimates, not a warning: they are
+  // then not valid, so never recommended, and the recommended fit does not rest on them (on
+  // clean single-mode FRFs of zeta 0.002 at 400 lines the warning fired on 33 % of the records
+  // whose fit was right: bench/false_alarms.cpp, RESULTS.md).
   if (!hp->resolved) {
-    id.warnings.push_back("half-power band holds only " + num(hp->band_lines, 2) +
-                          " lines: the half-power estimate is unresolved");
     approx.valid = false;
     exact.valid = false;
     approx.note += "; unresolved (" + num(hp->band_lines, 2) + " lines in the band)";
@@ -658,15 +698,23 @@ namespace {
 
 using namespace detail;
 
+// How far a phase is from a real gain of either sign (0 or 180 deg), in [0, 90] deg.
+double off_real_deg(double phase_deg) {
+  const double a = std::abs(wrap_deg(phase_deg));
+  return std::min(a, 180.0 - a);
+}
+
 // A warning when the fitted phase near resonance is far from the model's (the complex gain
-// absorbs it): e.g. acceleration data fitted as receptance.
+// absorbs it): e.g. velocity data fitted as receptance. A phase near 180 deg is not one: a
+// negative residue is what a transfer FRF with the response beyond a node of the mode shows
+// (and an inverted sign convention the same), and neither changes f_n or zeta.
 void phase_warning(FrfModel model, double phase, std::vector<std::string>& warnings) {
-  if (!(std::abs(phase) > kPhaseWarningDeg)) return;
+  if (!(off_real_deg(phase) > kPhaseWarningDeg)) return;
   const std::string model_name(to_string(model));
   std::string like;
   for (FrfModel m : {FrfModel::kReceptance, FrfModel::kMobility, FrfModel::kAccelerance}) {
-    const double d = wrap_deg(numerator_phase_deg(m) - numerator_phase_deg(model) - phase);
-    if (std::abs(d) < kPhaseWarningDeg && m != model)
+    const double d = numerator_phase_deg(m) - numerator_phase_deg(model) - phase;
+    if (off_real_deg(d) < kPhaseWarningDeg && m != model)
       like = " (it looks like " + std::string(to_string(m)) + " data)";
   }
   warnings.push_back(
@@ -676,7 +724,7 @@ void phase_warning(FrfModel model, double phase, std::vector<std::string>& warni
                       : "a ") +
       model_name + " FRF: near resonance the data's phase is " + num(phase, 3) +
       " deg from the model's, which the fitted complex gain absorbs" + like +
-      "; e.g. acceleration data fitted as receptance, or an inverted sign convention");
+      "; e.g. velocity data fitted as receptance");
 }
 
 // Mean coherence over the fitted half-power band (at least the 3 nearest lines).
@@ -755,10 +803,12 @@ Estimate frf_fit_estimate(const FrfLines& lines, const FrfBand& band, const FrfF
     // unresolved peak (its phase mostly), which the gain and residual terms also shape.
     const double fitted_lines = fitted_half_power_lines(r, f_band);
     fe.numbers.push_back({"fitted_half_power_lines", fitted_lines});
+    // A note on the estimate, not a warning: on a record the model describes zeta and its std
+    // hold below a line (bench/false_alarms.cpp: 33 % of clean zeta-0.002 FRFs would warn);
+    // where the peak is smeared by leakage the low-coherence warning and a failed fit say so.
     if (fitted_lines < 1.0)
-      warnings.push_back("the fitted half-power band spans only " + num(fitted_lines, 2) +
-                         " lines: zeta is resolution-limited (it rests on the tails of an "
-                         "unresolved peak); finer lines are needed to trust it");
+      fe.note += "; the fitted half-power band spans only " + num(fitted_lines, 2) +
+                 " lines: zeta rests on the tails of an unresolved peak";
   }
   if (frf.has_phase && fe.valid && r.r_squared > kPhaseCheckRSquared) {
     phase_warning(st.options.model, wrap_deg(std::isfinite(st.free_phase_deg)
