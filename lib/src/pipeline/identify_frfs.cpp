@@ -267,13 +267,8 @@ void global_fit(std::span<const FrfRecord> frfs, const IdentifyOptions& opt, Mod
   agreement(use, g);
 }
 
-// Modes of different FRFs within this relative frequency are the same mode (as the several
-// responses' route, identify_multi.cpp).
-constexpr double kSameModeRelative = 0.05;
-
 bool same_mode(const Identification& a, const Identification& b) {
-  const double fa = a.recommended.natural_frequency_hz, fb = b.recommended.natural_frequency_hz;
-  return std::abs(fa - fb) <= kSameModeRelative * std::min(fa, fb);
+  return detail::same_mode_frequency(a.recommended.natural_frequency_hz, b.recommended.natural_frequency_hz);
 }
 
 // The band a mode of an FRF's `modes` is identified in again: +- 4 half-power widths (the
@@ -302,9 +297,7 @@ void seed_other_modes(std::span<const FrfRecord> frfs, const IdentifyOptions& op
                       std::deque<Own>& extra, std::vector<ModeGroup>& groups) {
   for (const Own& o : own) {
     for (const ModeEstimate& m : o.id.modes) {
-      const auto near = [&](double f) {
-        return std::abs(f - m.natural_frequency_hz) <= kSameModeRelative * std::min(f, m.natural_frequency_hz);
-      };
+      const auto near = [&](double f) { return detail::same_mode_frequency(f, m.natural_frequency_hz); };
       if (std::any_of(groups.begin(), groups.end(), [&](const ModeGroup& g) {
             return near(g.rep->id.recommended.natural_frequency_hz);
           }))

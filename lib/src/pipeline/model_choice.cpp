@@ -170,8 +170,6 @@ Expected<Identification> identify_frf_resolved(const FrfRecord& frf,
 // Other resonances are fitted in their own bands, at most this many: a table of 1001 lines
 // over a free-free beam shows 6 (../shared/real_records/README.md, B4), and each costs a fit.
 constexpr std::size_t kMaxOtherModes = 12;
-// Two fits of one resonance: poles within 5 % (identify_frfs' grouping rule).
-constexpr double kSameModeRelative = 0.05;
 
 // The identified mode with its residue magnitude in the FRF's units.
 ModeEstimate fitted_mode(const Estimate& e) {
@@ -183,7 +181,7 @@ ModeEstimate fitted_mode(const Estimate& e) {
 
 bool listed(const std::vector<ModeEstimate>& modes, double fn) {
   return std::any_of(modes.begin(), modes.end(), [&](const ModeEstimate& m) {
-    return std::abs(m.natural_frequency_hz - fn) <= kSameModeRelative * std::min(m.natural_frequency_hz, fn);
+    return detail::same_mode_frequency(m.natural_frequency_hz, fn);
   });
 }
 

@@ -66,6 +66,11 @@ void sort_by_frequency(std::vector<ModeEstimate>& modes) {
   });
 }
 
+bool same_mode_frequency(double a_hz, double b_hz) noexcept {
+  constexpr double kSameModeRelative = 0.05;
+  return std::abs(a_hz - b_hz) <= kSameModeRelative * std::min(a_hz, b_hz);
+}
+
 std::vector<ModeEstimate> decay_fit_modes(const DecayFitResult& fit) {
   std::vector<ModeEstimate> out;
   auto add = [&](const ModeFit& m) {

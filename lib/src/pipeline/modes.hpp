@@ -42,4 +42,8 @@ namespace sdofid::detail {
 /// Sorts modes by frequency.
 void sort_by_frequency(std::vector<ModeEstimate>& modes);
 
+/// Two poles are one mode when |f_a - f_b| <= 5 % of the lower (the grouping rule of the FRF
+/// routes: a table's resonances, and the modes of several FRFs).
+[[nodiscard]] bool same_mode_frequency(double a_hz, double b_hz) noexcept;
+
 }  // namespace sdofid::detail
